@@ -1,0 +1,128 @@
+#pragma once
+// The 2-D problems P1 (integral cost over a costmap) and P2 (mechanical work
+// over a height map): state space, validity, goal and the cost objectives.
+#include <array>
+#include <cmath>
+#include <memory>
+
+#include "carrt/engine/cost.hpp"
+#include "carrt/engine/scenario.hpp"
+#include "carrt/kernels/segment_cost.hpp"
+
+namespace carrt {
+
+using Point2 = std::array<double, 2>;
+
+/// J(path) = integral of C ds + epsilon * length, C the bilinear costmap (the
+/// additive form of the paper's eq. 5). Exact per grid cell.
+struct IntegralObjective : AdditiveCost {
+  static constexpr bool kSymmetric = true;
+  std::shared_ptr<const kernels::Grid2> map;
+  double epsilon = 0.01;
+  double min_cost = 0.0;  // min of the map, for the heuristic
+
+  Cost motion_cost(const Point2& a, const Point2& b) const {
+    return {kernels::line_integral_exact(*map, a.data(), b.data()) +
+            epsilon * std::hypot(b[0] - a[0], b[1] - a[1])};
+  }
+  Cost heuristic(const Point2& a, const Point2& b) const {
+    return {(min_cost + epsilon) * std::hypot(b[0] - a[0], b[1] - a[1])};
+  }
+  /// Cost of one rollout step (trapezoid rule), used only to rank CE samples.
+  double step_cost(double x0, double y0, double x1, double y1) const {
+    const double ds = std::hypot(x1 - x0, y1 - y0);
+    return (0.5 * (map->sample(x0, y0) + map->sample(x1, y1)) + epsilon) * ds;
+  }
+};
+
+/// Mechanical work on a height map (paper eqs. 6-8), integrated in steps of at
+/// most 1 cm. Direction matters: climbing costs, descending only epsilon.
+struct MechanicalWorkObjective : AdditiveCost {
+  static constexpr bool kSymmetric = false;
+  std::shared_ptr<const kernels::Grid2> height;
+  kernels::MechanicalWorkParams params;
+
+  Cost motion_cost(const Point2& a, const Point2& b) const {
+    return {kernels::mechanical_work_segment(*height, params, a.data(), b.data())};
+  }
+  Cost heuristic(const Point2& a, const Point2& b) const {
+    return {params.epsilon * std::hypot(b[0] - a[0], b[1] - a[1])};
+  }
+  double step_cost(double x0, double y0, double x1, double y1) const {
+    return kernels::mechanical_work_step(params, std::hypot(x1 - x0, y1 - y0),
+                                         height->sample(x1, y1) - height->sample(x0, y0));
+  }
+};
+
+/// A planar problem with objective O. Threading: immutable, safe to share.
+template <class O>
+struct PlaneProblem {
+  static constexpr int kDim = 2;
+  static constexpr bool kHasUnicycle = true;
+  using State = Point2;
+  using Objective = O;
+
+  double lo[2];
+  double hi[2];
+  State start;
+  State goal_center;
+  double goal_radius;
+  spatial::Obstacles2 obstacles;
+  kernels::UnicycleParams robot;
+  O objective;
+
+  bool in_bounds(const State& p) const {
+    return p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1];
+  }
+  bool valid(const State& p) const { return in_bounds(p) && !obstacles.contains(p[0], p[1]); }
+  /// Both ends must be valid; the box of bounds is convex, so the segment stays inside.
+  bool segment_valid(const State& a, const State& b) const {
+    return valid(a) && valid(b) && !obstacles.segment_hits(a.data(), b.data());
+  }
+  bool in_goal(const State& p) const {
+    return std::hypot(p[0] - goal_center[0], p[1] - goal_center[1]) <= goal_radius;
+  }
+  /// Lebesgue measure of the free space, estimated on a fixed 400 x 400 lattice
+  /// (deterministic; obstacles may overlap).
+  double free_volume() const {
+    const double area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+    if (obstacles.empty()) return area;
+    constexpr int n = 400;
+    int free = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const double x = lo[0] + (j + 0.5) * (hi[0] - lo[0]) / n;
+        const double y = lo[1] + (i + 0.5) * (hi[1] - lo[1]) / n;
+        free += obstacles.contains(x, y) ? 0 : 1;
+      }
+    return area * free / (double(n) * n);
+  }
+};
+
+using IntegralProblem = PlaneProblem<IntegralObjective>;
+using WorkProblem = PlaneProblem<MechanicalWorkObjective>;
+
+template <class O>
+PlaneProblem<O> make_plane_problem(const PlaneScenario& s, O objective) {
+  PlaneProblem<O> p{{s.lo[0], s.lo[1]}, {s.hi[0], s.hi[1]}, s.start, s.goal_center,
+                    s.goal_radius,      s.obstacles,         s.robot, std::move(objective)};
+  return p;
+}
+
+inline IntegralProblem make_integral_problem(const PlaneScenario& s) {
+  IntegralObjective o;
+  o.map = s.map;
+  o.epsilon = s.epsilon;
+  o.min_cost = s.map->min_value();
+  return make_plane_problem(s, std::move(o));
+}
+
+inline WorkProblem make_work_problem(const PlaneScenario& s) {
+  MechanicalWorkObjective o;
+  o.height = s.map;
+  o.params = s.work;
+  o.params.epsilon = s.epsilon;
+  return make_plane_problem(s, std::move(o));
+}
+
+}  // namespace carrt

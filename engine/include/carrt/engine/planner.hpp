@@ -1,0 +1,541 @@
+#pragma once
+// RRT, RRT* and CARRT* over any problem type (see PlanningProblem below).
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <concepts>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+#include "carrt/engine/cost.hpp"
+#include "carrt/engine/errors.hpp"
+#include "carrt/engine/result.hpp"
+#include "carrt/engine/settings.hpp"
+#include "carrt/engine/tree.hpp"
+#include "carrt/kernels/cross_entropy.hpp"
+#include "carrt/kernels/rng.hpp"
+#include "carrt/kernels/unicycle.hpp"
+#include "carrt/spatial/kd_index.hpp"
+
+namespace carrt {
+
+/// What the planners need of a problem: a box-bounded state space of fixed
+/// dimension, point and straight-segment validity, a goal ball, the free
+/// volume (for the radius of Theorem 3) and a cost objective.
+template <class P>
+concept PlanningProblem = requires(const P& p, const typename P::State& a) {
+  { P::kDim } -> std::convertible_to<int>;
+  requires CostObjective<typename P::Objective, typename P::State>;
+  { p.valid(a) } -> std::same_as<bool>;
+  { p.segment_valid(a, a) } -> std::same_as<bool>;
+  { p.in_goal(a) } -> std::same_as<bool>;
+  { p.free_volume() } -> std::convertible_to<double>;
+  p.lo[0];
+  p.hi[0];
+  p.start;
+  p.goal_center;
+  p.goal_radius;
+  p.objective;
+};
+
+/// Cost-aware RRT* (CARRT*) after Suh, Gong and Oh, "Fast Sampling-Based
+/// Cost-Aware Path Planning with Nonmyopic Extensions Using Cross Entropy"
+/// (IEEE T-RO 2017), with RRT and RRT* (Karaman and Frazzoli, IJRR 2011) as the
+/// special cases that skip the cross-entropy extension (RRT* keeps T = T_e) and,
+/// for RRT, also Choose_Parent and rewiring. Each iteration samples x_rand,
+/// finds its nearest vertex in T and either steers by `range` (standard
+/// extension) or, when x_rand is farther than `ce_threshold`, optimises a
+/// low-cost path towards it by cross entropy (waypoint or unicycle
+/// motion primitives), cuts it into pieces of length `range` and inserts the
+/// first piece into both trees (Plan_DoubleTrees) and the rest into T_e only
+/// (Plan_SingleTree). Edges are straight lines whose costs come from the
+/// problem's exact objective, so every stored cost is the cost of its path.
+/// Threading: one solve at a time per instance; CE samples are evaluated
+/// in parallel on `threads` workers, with results independent of the count.
+template <PlanningProblem Problem>
+class Planner {
+ public:
+  static constexpr int D = Problem::kDim;
+  using State = typename Problem::State;
+  using Tree = TreeArena<D>;
+
+  struct CeOutcome {
+    bool ok = false;
+    std::vector<State> path;  // from ... end (x_rand for waypoints, near it for motions)
+    double cost = std::numeric_limits<double>::infinity();  // ranking cost of `path`
+    std::vector<double> best_by_iteration;
+  };
+
+  Planner(const Problem& problem, PlannerKind kind, const PlannerSettings& settings)
+      : problem_(problem),
+        kind_(kind),
+        s_(settings),
+        rng_(settings.seed),
+        index_te_(tree_.pos),
+        index_t_(tree_.pos),
+        arena_(settings.threads == 0 ? tbb::task_arena::automatic : static_cast<int>(settings.threads)) {
+    s_.validate();
+    if (kind_ == PlannerKind::CarrtM && !kHasUnicycle)
+      throw InputError("planner 'carrt-m' needs a unicycle robot in the plane");
+    constexpr double d = D;
+    const double zeta = std::pow(std::numbers::pi, d / 2) / std::tgamma(d / 2 + 1);
+    gamma_ = s_.rewire_factor * std::pow(2 * (1 + 1 / d), 1 / d) *
+             std::pow(problem_.free_volume() / zeta, 1 / d);
+  }
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+
+  /// Grows the trees until the time limit or the iteration limit and returns
+  /// the cheapest goal-reaching path of T_e.
+  PlanResult solve() {
+    t0_ = Clock::now();
+    deadline_ = t0_ + std::chrono::duration_cast<Clock::duration>(
+                          std::chrono::duration<double>(s_.time_limit_s));
+    if (tree_.size() == 0) add_vertex(problem_.start, kNoVertex, 0.0, true);
+    while (stats_.iterations < s_.max_iterations && !out_of_time()) {
+      iterate();
+      ++stats_.iterations;
+    }
+    return result();
+  }
+
+  const Tree& tree() const { return tree_; }
+  double near_radius() const {
+    const double n = static_cast<double>(tree_.size()) + 1.0;
+    return gamma_ * std::pow(std::log(n) / n, 1.0 / D);
+  }
+  double gamma() const { return gamma_; }
+
+  /// CE_Extend from `from` towards `to` with the planner's primitives
+  /// (waypoints unless the planner is carrt-m). Public for tests.
+  CeOutcome ce_extend(const State& from, const State& to) {
+    if constexpr (kHasUnicycle) {
+      if (kind_ == PlannerKind::CarrtM) return ce_motion(from, to);
+    }
+    return ce_waypoints(from, to);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static constexpr bool kHasUnicycle = requires { Problem::kHasUnicycle; } && D == 2;
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  struct Candidate {
+    std::uint32_t v;
+    double edge;   // J(Line(v, x_new))
+    double total;  // Cost(v) + edge
+    signed char valid;  // -1 unknown, 0 colliding, 1 free
+  };
+
+  bool carrt() const { return kind_ == PlannerKind::CarrtW || kind_ == PlannerKind::CarrtM; }
+  bool out_of_time() const { return Clock::now() >= deadline_; }
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  const spatial::KdIndex<D>& index_t() const { return carrt() ? index_t_ : index_te_; }
+  double edge_cost(const State& a, const State& b) const { return problem_.objective.motion_cost(a, b).value; }
+  static double distance(const State& a, const State& b) {
+    double s = 0;
+    for (int k = 0; k < D; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
+    return std::sqrt(s);
+  }
+
+  // ---- Sample ---------------------------------------------------------------
+  State sample() {
+    State x{};
+    if (s_.goal_bias > 0 && rng_.uniform() < s_.goal_bias) {
+      for (int attempt = 0; attempt < 100; ++attempt) {
+        double n2 = 0;
+        for (int k = 0; k < D; ++k) {
+          x[k] = rng_.normal();
+          n2 += x[k] * x[k];
+        }
+        const double r = problem_.goal_radius * std::pow(rng_.uniform(), 1.0 / D) / std::sqrt(n2);
+        for (int k = 0; k < D; ++k) x[k] = problem_.goal_center[k] + r * x[k];
+        if (problem_.valid(x)) return x;
+      }
+    }
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      for (int k = 0; k < D; ++k) x[k] = rng_.uniform(problem_.lo[k], problem_.hi[k]);
+      if (problem_.valid(x)) break;
+    }
+    return x;
+  }
+
+  // ---- One iteration of Algorithm 2 -----------------------------------------
+  void iterate() {
+    const State x_rand = sample();
+    const std::uint32_t nearest = index_t().nearest(x_rand.data());
+    if (carrt() && distance(tree_.pos[nearest], x_rand) > s_.ce_threshold) {
+      if (extend_long(nearest, x_rand)) return;
+    }
+    extend_standard(nearest, x_rand);
+  }
+
+  void extend_standard(std::uint32_t nearest, const State& x_rand) {
+    const State& from = tree_.pos[nearest];
+    const double d = distance(from, x_rand);
+    if (d == 0.0) return;
+    State x_new = x_rand;
+    if (d > s_.range)
+      for (int k = 0; k < D; ++k) x_new[k] = from[k] + (x_rand[k] - from[k]) * (s_.range / d);
+    ++stats_.standard_extensions;
+    if (problem_.segment_valid(from, x_new)) connect(nearest, x_new, true);
+  }
+
+  /// Lines 7-13 of Algorithm 2. False when CE found no feasible path (the
+  /// caller then falls back to a standard extension).
+  bool extend_long(std::uint32_t nearest, const State& x_rand) {
+    ++stats_.ce_extensions;
+    const CeOutcome ce = ce_extend(tree_.pos[nearest], x_rand);
+    if (!ce.ok) return false;
+    const std::vector<State> pieces = fragment(ce.path);
+    if (pieces.empty()) return false;
+    std::uint32_t prev = connect(nearest, pieces[0], true);  // Plan_DoubleTrees
+    if (prev == kNoVertex) return false;
+    ++stats_.long_extensions;
+    for (std::size_t i = 1; i < pieces.size() && !out_of_time(); ++i) {
+      const std::uint32_t v = connect(prev, pieces[i], false);  // Plan_SingleTree
+      if (v == kNoVertex) break;
+      prev = v;
+    }
+    return true;
+  }
+
+  /// Fragment(P*, rho): the points at arc length rho, 2 rho, ... and the end.
+  std::vector<State> fragment(const std::vector<State>& path) const {
+    std::vector<State> out;
+    double carried = 0;  // arc length since the last emitted point
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const double len = distance(path[i - 1], path[i]);
+      double along = s_.range - carried;
+      while (along <= len) {
+        State p;
+        for (int k = 0; k < D; ++k) p[k] = path[i - 1][k] + (path[i][k] - path[i - 1][k]) * (along / len);
+        out.push_back(p);
+        along += s_.range;
+      }
+      carried = len - (along - s_.range);
+    }
+    if (path.size() >= 2 && carried > 1e-9 * s_.range) out.push_back(path.back());
+    return out;
+  }
+
+  // ---- Plan_DoubleTrees (into_t) / Plan_SingleTree (!into_t) -----------------
+  /// Inserts x_new under the cheapest collision-free parent among x_nearest and
+  /// Near(T_e, x_new), then rewires. Returns the new vertex or kNoVertex.
+  std::uint32_t connect(std::uint32_t nearest, const State& x_new, bool into_t) {
+    if (distance(tree_.pos[nearest], x_new) == 0.0) return kNoVertex;
+    choose_parent(nearest, x_new);
+    std::size_t chosen = cand_.size();
+    for (std::size_t i = 0; i < cand_.size(); ++i) {
+      Candidate& c = cand_[order_[i]];
+      c.valid = problem_.segment_valid(tree_.pos[c.v], x_new) ? 1 : 0;
+      if (c.valid) {
+        chosen = order_[i];
+        break;
+      }
+    }
+    if (chosen == cand_.size()) return kNoVertex;
+    const Candidate parent = cand_[chosen];
+    if (into_t && carrt() && !tree_.in_t[parent.v]) update_tree(parent.v);  // Algorithm 6
+    const std::uint32_t v = add_vertex(x_new, parent.v, parent.edge, into_t || !carrt());
+    if (kind_ != PlannerKind::Rrt) rewire(v, chosen, into_t);
+    return v;
+  }
+
+  /// Choose_Parent (Algorithm 5): fills cand_ with x_nearest and the near
+  /// vertices, and order_ with their indices by increasing cost-to-come
+  /// through them; connect() takes the first collision-free one (checking
+  /// collisions lazily, cheapest first, gives the same parent as checking all).
+  void choose_parent(std::uint32_t nearest, const State& x_new) {
+    cand_.clear();
+    auto consider = [&](std::uint32_t u) {
+      const double e = edge_cost(tree_.pos[u], x_new);
+      cand_.push_back({u, e, tree_.cost[u] + e, -1});
+    };
+    consider(nearest);
+    if (kind_ != PlannerKind::Rrt) {
+      index_te_.radius(x_new.data(), near_radius(), near_);
+      for (const auto u : near_)
+        if (u != nearest) consider(u);
+    }
+    order_.resize(cand_.size());
+    for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
+    std::stable_sort(order_.begin(), order_.end(),
+                     [&](std::size_t a, std::size_t b) { return cand_[a].total < cand_[b].total; });
+  }
+
+  /// Lines 10-23 of Algorithm 3 (into_t) or 5-10 of Algorithm 4.
+  void rewire(std::uint32_t v, std::size_t chosen, bool into_t) {
+    const State x_new = tree_.pos[v];
+    for (std::size_t i = 0; i < cand_.size(); ++i) {
+      if (i == chosen) continue;
+      Candidate& c = cand_[i];
+      const double e = Problem::Objective::kSymmetric ? c.edge : edge_cost(x_new, tree_.pos[c.v]);
+      if (!(tree_.cost[v] + e < tree_.cost[c.v])) continue;
+      if (c.valid < 0) c.valid = problem_.segment_valid(x_new, tree_.pos[c.v]) ? 1 : 0;
+      if (!c.valid) continue;
+      if (carrt()) {
+        if (into_t && !tree_.in_t[c.v]) {
+          mark_in_t(c.v);  // lines 12-14: x_near joins T under x_new
+        } else if (!into_t && tree_.in_t[c.v] && !tree_.in_t[v]) {
+          // A vertex of T may only hang below a vertex of T (E is a subset of E_e):
+          // pull x_new and its T_e ancestors into T first, as Update_Tree does.
+          update_tree(v);
+        }
+      }
+      tree_.reparent(c.v, v, e, [&](std::uint32_t u) { note_cost(u); });
+    }
+  }
+
+  /// Update_Tree (Algorithm 6): adds v and its T_e ancestors to T.
+  void update_tree(std::uint32_t v) {
+    while (v != kNoVertex && !tree_.in_t[v]) {
+      mark_in_t(v);
+      v = tree_.parent[v];
+    }
+  }
+
+  void mark_in_t(std::uint32_t v) {
+    tree_.in_t[v] = 1;
+    index_t_.insert(v);
+    ++vertices_t_;
+  }
+
+  std::uint32_t add_vertex(const State& x, std::uint32_t parent, double edge, bool in_t) {
+    const std::uint32_t v = tree_.add(x, parent, edge, in_t, problem_.in_goal(x));
+    index_te_.insert(v);
+    if (in_t) {
+      if (carrt()) index_t_.insert(v);
+      ++vertices_t_;
+    }
+    note_cost(v);
+    return v;
+  }
+
+  void note_cost(std::uint32_t v) {
+    if (!tree_.in_goal[v] || !(tree_.cost[v] < best_cost_)) return;
+    best_cost_ = tree_.cost[v];
+    best_goal_ = v;
+    trace_.push_back({elapsed(), stats_.iterations + 1, best_cost_});
+  }
+
+  // ---- CE_Extend with waypoint primitives (CARRT*(W)) ------------------------
+  CeOutcome ce_waypoints(const State& from, const State& to) {
+    const std::size_t m = s_.ce_primitives, k = D, P = m * k, N = s_.ce_samples;
+    const double dist = distance(from, to);
+    kernels::GaussianPrimitives g;
+    const double sigma0 = std::max(s_.ce_init_sigma * dist, s_.ce_min_sigma);
+    for (std::size_t j = 0; j < m; ++j) {
+      Eigen::VectorXd mu(D);
+      const double t = static_cast<double>(j + 1) / static_cast<double>(m + 1);
+      for (int a = 0; a < D; ++a) mu[a] = from[a] + t * (to[a] - from[a]);
+      g.mean.push_back(mu);
+      g.cov.push_back(Eigen::MatrixXd::Identity(D, D) * sigma0 * sigma0);
+    }
+    auto polyline_cost = [&](const double* w) {
+      State prev = from;
+      double total = 0;
+      for (std::size_t j = 0; j <= m; ++j) {
+        State p = to;
+        if (j < m) std::copy(w + j * k, w + (j + 1) * k, p.begin());
+        if (!problem_.segment_valid(prev, p)) return kInf;
+        total += edge_cost(prev, p);
+        prev = p;
+      }
+      return total;
+    };
+    std::vector<double> best(P);
+    for (std::size_t j = 0; j < m; ++j)
+      for (std::size_t a = 0; a < k; ++a) best[j * k + a] = g.mean[j][static_cast<Eigen::Index>(a)];
+    double best_cost = polyline_cost(best.data());  // the straight line
+    std::vector<double> buf(N * P), costs(N);
+    CeOutcome out;
+    for (unsigned it = 0; it < s_.ce_iterations && !out_of_time(); ++it) {
+      const auto chol = kernels::cholesky_factors(g);
+      for (std::size_t i = 0; i < N; ++i) {
+        double* w = &buf[i * P];
+        kernels::sample_gaussians(g, chol, rng_, w);
+        for (std::size_t j = 0; j < m; ++j)
+          for (std::size_t a = 0; a < k; ++a)
+            w[j * k + a] = std::clamp(w[j * k + a], problem_.lo[a], problem_.hi[a]);
+      }
+      evaluate_parallel(N, [&](std::size_t i) { costs[i] = polyline_cost(&buf[i * P]); });
+      const auto elite = kernels::select_smallest(costs, elite_count());
+      refit(elite, elite.empty() ? kInf : costs[elite.back()], buf, P, k, best, best_cost, g);
+      if (!elite.empty() && costs[elite[0]] < best_cost) {
+        best_cost = costs[elite[0]];
+        std::copy(&buf[elite[0] * P], &buf[elite[0] * P] + P, best.begin());
+      }
+      out.best_by_iteration.push_back(best_cost);
+    }
+    if (!std::isfinite(best_cost)) return out;
+    out.ok = true;
+    out.cost = best_cost;
+    out.path.push_back(from);
+    for (std::size_t j = 0; j < m; ++j) {
+      State p;
+      std::copy(&best[j * k], &best[(j + 1) * k], p.begin());
+      out.path.push_back(p);
+    }
+    out.path.push_back(to);
+    return out;
+  }
+
+  std::size_t elite_count() const {
+    return std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(s_.ce_elite * s_.ce_samples)));
+  }
+
+  /// Eqs. (3)/(4): refit the Gaussians on the elites, with the best sample so
+  /// far taking the place of the worst elite when it is cheaper.
+  void refit(const std::vector<std::size_t>& elite, double worst_elite_cost,
+             const std::vector<double>& buf, std::size_t P,
+             std::size_t k, const std::vector<double>& best, double best_cost,
+             kernels::GaussianPrimitives& g) const {
+    std::vector<const double*> ptrs;
+    for (const auto e : elite) ptrs.push_back(&buf[e * P]);
+    if (std::isfinite(best_cost)) {
+      if (ptrs.size() < elite_count()) ptrs.push_back(best.data());
+      else if (best_cost < worst_elite_cost) ptrs.back() = best.data();
+    }
+    if (ptrs.size() < 2) return;  // too few feasible samples: keep the distribution
+    kernels::refit_gaussians(ptrs, g.mean.size(), k, s_.ce_min_sigma * s_.ce_min_sigma, g);
+  }
+
+  template <class F>
+  void evaluate_parallel(std::size_t n, F&& f) {
+    arena_.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
+      });
+    });
+  }
+
+  // ---- CE_Extend with unicycle motion primitives (CARRT*(M)) -----------------
+  CeOutcome ce_motion(const State& from, const State& to) {
+    CeOutcome out;
+    if constexpr (kHasUnicycle) {
+      const std::size_t m = s_.ce_primitives, k = 2, P = m * k, N = s_.ce_samples;
+      kernels::UnicycleParams up = problem_.robot;
+      up.u_max = s_.u_max;
+      const double dist = distance(from, to);
+      const double theta0 = std::atan2(to[1] - from[1], to[0] - from[0]);
+      const double t0 = dist / up.speed / static_cast<double>(m);
+      up.t_max = 4.0 * t0;
+      kernels::GaussianPrimitives g;
+      for (std::size_t j = 0; j < m; ++j) {
+        g.mean.push_back(Eigen::Vector2d(0.0, t0));
+        g.cov.push_back(Eigen::Vector2d(s_.u_max * s_.u_max, t0 * t0).asDiagonal());
+      }
+      const auto& obj = problem_.objective;
+      auto roll = [&](const double* w, double* end_dist, std::vector<double>* pts) {
+        double ex = from[0], ey = from[1];
+        const double c = kernels::rollout_unicycle(
+            up, from[0], from[1], theta0, w, m,
+            [&](double x0, double y0, double x1, double y1) {
+              ex = x1;
+              ey = y1;
+              return obj.step_cost(x0, y0, x1, y1);
+            },
+            [&](double x, double y) { return problem_.valid(State{x, y}); }, pts);
+        if (end_dist) *end_dist = std::hypot(ex - to[0], ey - to[1]);
+        return c;
+      };
+      const double arrive_tol = s_.range;
+      std::vector<double> best(P), buf(N * P), costs(N), ends(N);
+      for (std::size_t j = 0; j < m; ++j) {
+        best[2 * j] = 0.0;
+        best[2 * j + 1] = t0;
+      }
+      double best_end = 0;
+      double best_cost = roll(best.data(), &best_end, nullptr);  // straight towards x_rand
+      if (best_end > arrive_tol) best_cost = kInf;
+      std::vector<double> closest(P);
+      double closest_end = kInf;
+      for (unsigned it = 0; it < s_.ce_iterations && !out_of_time(); ++it) {
+        const auto chol = kernels::cholesky_factors(g);
+        for (std::size_t i = 0; i < N; ++i) {
+          double* w = &buf[i * P];
+          kernels::sample_gaussians(g, chol, rng_, w);
+          for (std::size_t j = 0; j < m; ++j) {
+            w[2 * j] = std::clamp(w[2 * j], -up.u_max, up.u_max);
+            w[2 * j + 1] = std::clamp(w[2 * j + 1], 0.0, up.t_max);
+          }
+        }
+        evaluate_parallel(N, [&](std::size_t i) { costs[i] = roll(&buf[i * P], &ends[i], nullptr); });
+        // Layer 1: the eta_a N_t feasible samples ending closest to x_rand.
+        std::vector<double> end_score(N);
+        for (std::size_t i = 0; i < N; ++i) end_score[i] = std::isfinite(costs[i]) ? ends[i] : kInf;
+        const auto near_set = kernels::select_smallest(
+            end_score, std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(s_.ce_elite_near * N))));
+        if (!near_set.empty() && ends[near_set[0]] < closest_end) {
+          closest_end = ends[near_set[0]];
+          std::copy(&buf[near_set[0] * P], &buf[near_set[0] * P] + P, closest.begin());
+        }
+        // Layer 2: the eta_b N_t cheapest of those.
+        std::vector<double> layer2(N, kInf);
+        for (const auto i : near_set) layer2[i] = costs[i];
+        const auto elite = kernels::select_smallest(layer2, elite_count());
+        refit(elite, elite.empty() ? kInf : costs[elite.back()], buf, P, k, best, best_cost, g);
+        for (const auto e : elite)
+          if (ends[e] <= arrive_tol && costs[e] < best_cost) {
+            best_cost = costs[e];
+            std::copy(&buf[e * P], &buf[e * P] + P, best.begin());
+          }
+        out.best_by_iteration.push_back(best_cost);
+      }
+      const std::vector<double>& chosen = std::isfinite(best_cost) ? best : closest;
+      if (!std::isfinite(best_cost) && !std::isfinite(closest_end)) return out;
+      std::vector<double> pts;
+      out.cost = roll(chosen.data(), nullptr, &pts);
+      if (!std::isfinite(out.cost)) return out;
+      out.ok = true;
+      for (std::size_t i = 0; i + 1 < pts.size(); i += 2) out.path.push_back(State{pts[i], pts[i + 1]});
+    }
+    return out;
+  }
+
+  // ---- Result ---------------------------------------------------------------
+  PlanResult result() const {
+    PlanResult r;
+    r.stats = stats_;
+    r.stats.vertices_te = tree_.size();
+    r.stats.vertices_t = vertices_t_;
+    r.stats.time_s = elapsed();
+    r.trace = trace_;
+    if (best_goal_ != kNoVertex) {
+      r.solved = true;
+      r.cost = tree_.cost[best_goal_];
+      for (auto v = best_goal_; v != kNoVertex; v = tree_.parent[v])
+        r.path.emplace_back(tree_.pos[v].begin(), tree_.pos[v].end());
+      std::reverse(r.path.begin(), r.path.end());
+    }
+    return r;
+  }
+
+  const Problem& problem_;
+  PlannerKind kind_;
+  PlannerSettings s_;
+  kernels::Rng rng_;
+  Tree tree_;
+  spatial::KdIndex<D> index_te_;  // all of T_e (Near)
+  spatial::KdIndex<D> index_t_;   // T only (Nearest); unused unless CARRT*
+  tbb::task_arena arena_;
+  double gamma_ = 0;
+  std::uint64_t vertices_t_ = 0;
+  std::uint32_t best_goal_ = kNoVertex;
+  double best_cost_ = kInf;
+  std::vector<TraceEntry> trace_;
+  SolveStats stats_;
+  Clock::time_point t0_{}, deadline_{};
+  std::vector<Candidate> cand_;
+  std::vector<std::size_t> order_;
+  std::vector<std::uint32_t> near_;
+};
+
+}  // namespace carrt

@@ -1,0 +1,102 @@
+#include "carrt/engine/api.hpp"
+
+#include <cmath>
+
+#include "carrt/engine/plane_problem.hpp"
+#include "carrt/engine/planner.hpp"
+
+#ifndef CARRT_VERSION
+#define CARRT_VERSION "0.0.0"
+#endif
+
+namespace carrt {
+
+const char* version() { return CARRT_VERSION; }
+
+PlanResult plan(const PlaneScenario& scenario, PlannerKind kind, const PlannerSettings& settings) {
+  settings.validate();
+  scenario.validate();
+  if (scenario.cost_type == CostType::Integral) {
+    const auto problem = make_integral_problem(scenario);
+    Planner<IntegralProblem> planner(problem, kind, settings);
+    return planner.solve();
+  }
+  const auto problem = make_work_problem(scenario);
+  Planner<WorkProblem> planner(problem, kind, settings);
+  return planner.solve();
+}
+
+namespace {
+template <class Problem>
+PathCheck check_on(const Problem& p, const std::vector<std::vector<double>>& path) {
+  PathCheck out;
+  if (path.empty()) {
+    out.problem = "empty path";
+    return out;
+  }
+  std::vector<Point2> pts;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (path[i].size() != 2) {
+      out.problem = "point " + std::to_string(i) + " is not 2-D";
+      return out;
+    }
+    pts.push_back({path[i][0], path[i][1]});
+  }
+  if (std::hypot(pts[0][0] - p.start[0], pts[0][1] - p.start[1]) > 1e-9) {
+    out.problem = "path does not start at the start";
+    return out;
+  }
+  if (!p.in_goal(pts.back())) {
+    out.problem = "path does not end inside the goal region";
+    return out;
+  }
+  if (!p.valid(pts[0])) {
+    out.problem = "start is not valid";
+    return out;
+  }
+  double cost = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    if (!p.segment_valid(pts[i - 1], pts[i])) {
+      out.problem = "segment " + std::to_string(i - 1) + " leaves the bounds or hits an obstacle";
+      return out;
+    }
+    cost += p.objective.motion_cost(pts[i - 1], pts[i]).value;
+  }
+  out.valid = true;
+  out.cost = cost;
+  return out;
+}
+}  // namespace
+
+PathCheck check_path(const PlaneScenario& s, const std::vector<std::vector<double>>& path) {
+  if (s.cost_type == CostType::Integral) return check_on(make_integral_problem(s), path);
+  return check_on(make_work_problem(s), path);
+}
+
+nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_name,
+                              PlannerKind kind, const PlannerSettings& settings) {
+  nlohmann::json j;
+  j["carrt_version"] = version();
+  j["scenario"] = scenario_name;
+  j["planner"] = std::string(planner_name(kind));
+  j["seed"] = settings.seed;
+  j["budget_s"] = settings.time_limit_s;
+  if (settings.max_iterations != std::numeric_limits<std::uint64_t>::max())
+    j["max_iterations"] = settings.max_iterations;
+  j["solved"] = r.solved;
+  j["cost"] = r.solved ? nlohmann::json(r.cost) : nlohmann::json(nullptr);
+  j["path"] = r.path;
+  auto trace = nlohmann::json::array();
+  for (const auto& t : r.trace) trace.push_back({{"t", t.t}, {"iterations", t.iterations}, {"cost", t.cost}});
+  j["trace"] = trace;
+  j["stats"] = {{"iterations", r.stats.iterations},
+                {"vertices_T", r.stats.vertices_t},
+                {"vertices_Te", r.stats.vertices_te},
+                {"ce_extensions", r.stats.ce_extensions},
+                {"long_extensions", r.stats.long_extensions},
+                {"standard_extensions", r.stats.standard_extensions},
+                {"time_s", r.stats.time_s}};
+  return j;
+}
+
+}  // namespace carrt

@@ -1,0 +1,347 @@
+#include "carrt/engine/scenario.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "carrt/engine/errors.hpp"
+#include "carrt/kernels/rng.hpp"
+
+namespace carrt {
+namespace {
+
+using nlohmann::json;
+
+std::string join(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+[[noreturn]] void fail_field(const std::string& path, const std::string& what) {
+  throw InputError("scenario field '" + path + "': " + what);
+}
+
+const json& require(const json& obj, const std::string& prefix, const char* key) {
+  if (!obj.is_object()) fail_field(prefix.empty() ? "(top level)" : prefix, "must be an object");
+  auto it = obj.find(key);
+  if (it == obj.end()) fail_field(join(prefix, key), "missing");
+  return *it;
+}
+
+double number(const json& v, const std::string& path) {
+  if (!v.is_number()) fail_field(path, "must be a number");
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) fail_field(path, "must be finite");
+  return d;
+}
+
+double number_field(const json& obj, const std::string& prefix, const char* key) {
+  return number(require(obj, prefix, key), join(prefix, key));
+}
+
+double number_or(const json& obj, const std::string& prefix, const char* key, double dflt) {
+  if (!obj.contains(key)) return dflt;
+  return number(obj.at(key), join(prefix, key));
+}
+
+double positive_or(const json& obj, const std::string& prefix, const char* key, double dflt) {
+  const double v = number_or(obj, prefix, key, dflt);
+  if (!(v > 0)) fail_field(join(prefix, key), "must be > 0");
+  return v;
+}
+
+std::array<double, 2> vec2(const json& v, const std::string& path) {
+  if (!v.is_array() || v.size() != 2) fail_field(path, "must be an array of 2 numbers");
+  return {number(v[0], path + "[0]"), number(v[1], path + "[1]")};
+}
+
+std::string string_field(const json& obj, const std::string& prefix, const char* key) {
+  const json& v = require(obj, prefix, key);
+  if (!v.is_string()) fail_field(join(prefix, key), "must be a string");
+  return v.get<std::string>();
+}
+
+void bounds2(const json& v, const std::string& path, double out[2][2]) {
+  if (!v.is_array() || v.size() != 2) fail_field(path, "must be [[xmin, xmax], [ymin, ymax]]");
+  for (int k = 0; k < 2; ++k) {
+    const auto p = vec2(v[static_cast<std::size_t>(k)], path + "[" + std::to_string(k) + "]");
+    if (!(p[0] < p[1])) fail_field(path + "[" + std::to_string(k) + "]", "min must be < max");
+    out[k][0] = p[0];
+    out[k][1] = p[1];
+  }
+}
+
+std::shared_ptr<const kernels::Grid2> load_map(const json& cost, const std::string& prefix,
+                                               const std::filesystem::path& base_dir,
+                                               const double space[2][2], bool is_cost) {
+  const json& m = require(cost, prefix, "map");
+  const std::string mp = join(prefix, "map");
+  if (!m.is_object()) fail_field(mp, "must be an object");
+  double b[2][2] = {{space[0][0], space[0][1]}, {space[1][0], space[1][1]}};
+  if (m.contains("bounds")) bounds2(m.at("bounds"), join(mp, "bounds"), b);
+  std::string type = "file";
+  if (m.contains("type")) type = string_field(m, mp, "type");
+  kernels::Grid2 grid;
+  if (type == "gp") {
+    const json& seed = require(m, mp, "seed");
+    if (!seed.is_number_integer() || seed.get<long long>() < 0)
+      fail_field(join(mp, "seed"), "must be a non-negative integer");
+    const double ls = positive_or(m, mp, "length_scale", 3.0);
+    const double res = positive_or(m, mp, "resolution", 0.1);
+    double range[2] = {0.05, 1.05};
+    if (m.contains("range")) {
+      const auto r = vec2(m.at("range"), join(mp, "range"));
+      if (!(r[0] < r[1])) fail_field(join(mp, "range"), "min must be < max");
+      range[0] = r[0];
+      range[1] = r[1];
+    }
+    const double cells = (b[0][1] - b[0][0]) / res * (b[1][1] - b[1][0]) / res;
+    if (cells > 2.5e7) fail_field(join(mp, "resolution"), "too fine for the bounds (more than 2.5e7 cells)");
+    grid = gaussian_process_grid(seed.get<std::uint64_t>(), ls, res, b, range[0], range[1]);
+  } else if (type == "file") {
+    const std::string file = string_field(m, mp, "file");
+    grid = read_grid_csv(base_dir / file, b);
+  } else {
+    fail_field(join(mp, "type"), "unknown map type '" + type + "' (expected \"file\" or \"gp\")");
+  }
+  if (is_cost) {
+    for (double v : grid.values)
+      if (v < 0) fail_field(mp, "cost map holds a negative value (" + std::to_string(v) + ")");
+  }
+  return std::make_shared<const kernels::Grid2>(std::move(grid));
+}
+
+}  // namespace
+
+kernels::Grid2 read_grid_csv(const std::filesystem::path& file, const double bounds[2][2]) {
+  std::ifstream in(file);
+  if (!in) throw InputError("grid file '" + file.string() + "': cannot be read");
+  kernels::Grid2 g;
+  g.xmin = bounds[0][0];
+  g.xmax = bounds[0][1];
+  g.ymin = bounds[1][0];
+  g.ymax = bounds[1][1];
+  std::string line;
+  std::size_t row = 0;
+  while (std::getline(in, line)) {
+    ++row;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    std::size_t cols = 0;
+    const char* p = line.c_str();
+    while (true) {
+      char* end = nullptr;
+      errno = 0;
+      const double v = std::strtod(p, &end);
+      if (end == p) {
+        throw InputError("grid file '" + file.string() + "': row " + std::to_string(row) +
+                         ", column " + std::to_string(cols + 1) + ": not a number");
+      }
+      if (!std::isfinite(v)) {
+        throw InputError("grid file '" + file.string() + "': row " + std::to_string(row) +
+                         ", column " + std::to_string(cols + 1) + ": value is NaN or infinite");
+      }
+      g.values.push_back(v);
+      ++cols;
+      p = end;
+      while (*p == ' ' || *p == '\t') ++p;
+      if (*p == '\0') break;
+      if (*p != ',') {
+        throw InputError("grid file '" + file.string() + "': row " + std::to_string(row) +
+                         ", column " + std::to_string(cols) + ": unexpected character");
+      }
+      ++p;
+    }
+    if (g.cols == 0) g.cols = cols;
+    if (cols != g.cols) {
+      throw InputError("grid file '" + file.string() + "': ragged rows (row " + std::to_string(row) +
+                       " has " + std::to_string(cols) + " values, the first row " +
+                       std::to_string(g.cols) + ")");
+    }
+    ++g.rows;
+  }
+  if (g.rows == 0) throw InputError("grid file '" + file.string() + "': empty");
+  if (g.rows < 2 || g.cols < 2)
+    throw InputError("grid file '" + file.string() + "': needs at least 2 rows and 2 columns");
+  return g;
+}
+
+void write_grid_csv(const std::filesystem::path& file, const kernels::Grid2& grid) {
+  std::ofstream out(file);
+  if (!out) throw InputError("cannot write grid file '" + file.string() + "'");
+  char buf[32];
+  for (std::size_t i = 0; i < grid.rows; ++i) {
+    for (std::size_t j = 0; j < grid.cols; ++j) {
+      std::snprintf(buf, sizeof buf, "%.6g", grid.at(i, j));
+      if (j) out << ',';
+      out << buf;
+    }
+    out << '\n';
+  }
+}
+
+kernels::Grid2 gaussian_process_grid(std::uint64_t seed, double length_scale, double resolution,
+                                     const double b[2][2], double lo, double hi) {
+  kernels::Grid2 g;
+  g.xmin = b[0][0];
+  g.xmax = b[0][1];
+  g.ymin = b[1][0];
+  g.ymax = b[1][1];
+  g.cols = static_cast<std::size_t>(std::llround((g.xmax - g.xmin) / resolution)) + 1;
+  g.rows = static_cast<std::size_t>(std::llround((g.ymax - g.ymin) / resolution)) + 1;
+  g.cols = std::max<std::size_t>(g.cols, 2);
+  g.rows = std::max<std::size_t>(g.rows, 2);
+  auto factor = [&](std::size_t n, double h) {
+    const auto N = static_cast<Eigen::Index>(n);
+    Eigen::MatrixXd k(N, N);
+    for (Eigen::Index i = 0; i < N; ++i)
+      for (Eigen::Index j = 0; j < N; ++j) {
+        const double d = static_cast<double>(i - j) * h;
+        k(i, j) = std::exp(-0.5 * d * d / (length_scale * length_scale));
+      }
+    // The SE kernel is numerically singular on a fine grid; a small jitter keeps the
+    // factor unique (hence reproducible) at a noise level far below the signal.
+    double jitter = 1e-8;
+    while (true) {
+      Eigen::MatrixXd kj = k;
+      kj.diagonal().array() += jitter;
+      Eigen::LLT<Eigen::MatrixXd> llt(kj);
+      if (llt.info() == Eigen::Success) return Eigen::MatrixXd(llt.matrixL());
+      jitter *= 10;
+    }
+  };
+  const Eigen::MatrixXd lx = factor(g.cols, g.hx());
+  const Eigen::MatrixXd ly = factor(g.rows, g.hy());
+  kernels::Rng rng(seed, 0x6770);
+  Eigen::MatrixXd z(static_cast<Eigen::Index>(g.rows), static_cast<Eigen::Index>(g.cols));
+  for (Eigen::Index i = 0; i < z.rows(); ++i)
+    for (Eigen::Index j = 0; j < z.cols(); ++j) z(i, j) = rng.normal();
+  const Eigen::MatrixXd f = ly * z * lx.transpose();
+  const double fmin = f.minCoeff(), fmax = f.maxCoeff();
+  const double scale = fmax > fmin ? (hi - lo) / (fmax - fmin) : 0.0;
+  g.values.resize(g.rows * g.cols);
+  for (std::size_t i = 0; i < g.rows; ++i)
+    for (std::size_t j = 0; j < g.cols; ++j)
+      g.values[i * g.cols + j] = lo + (f(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) - fmin) * scale;
+  return g;
+}
+
+void PlaneScenario::validate() const {
+  for (int k = 0; k < 2; ++k)
+    if (!(lo[k] < hi[k])) fail_field("space.bounds", "min must be < max");
+  auto inside = [&](const std::array<double, 2>& p) {
+    return p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1];
+  };
+  if (!inside(start)) fail_field("start", "outside space.bounds");
+  if (obstacles.contains(start[0], start[1])) fail_field("start", "inside an obstacle");
+  if (!inside(goal_center)) fail_field("goal.center", "outside space.bounds");
+  if (obstacles.contains(goal_center[0], goal_center[1])) fail_field("goal.center", "inside an obstacle");
+  if (!(goal_radius > 0)) fail_field("goal.radius", "must be > 0");
+  if (!(epsilon >= 0)) fail_field("cost.epsilon", "must be >= 0");
+  if (!(robot.speed > 0)) fail_field("robot.speed", "must be > 0");
+  if (!(robot.dt > 0)) fail_field("robot.dt", "must be > 0");
+  if (!map) fail_field("cost.map", "missing");
+  for (double v : map->values)
+    if (!std::isfinite(v)) fail_field("cost.map", "holds a NaN or infinite value");
+  if (cost_type == CostType::Integral)
+    for (double v : map->values)
+      if (v < 0) fail_field("cost.map", "cost map holds a negative value");
+}
+
+PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& base_dir) {
+  PlaneScenario s;
+  if (!j.is_object()) fail_field("(top level)", "must be a JSON object");
+  if (j.contains("name")) s.name = string_field(j, "", "name");
+
+  const json& space = require(j, "", "space");
+  const std::string stype = string_field(space, "space", "type");
+  if (stype != "plane") fail_field("space.type", "unknown space type '" + stype + "' (expected \"plane\")");
+  double b[2][2];
+  bounds2(require(space, "space", "bounds"), "space.bounds", b);
+  s.lo[0] = b[0][0];
+  s.hi[0] = b[0][1];
+  s.lo[1] = b[1][0];
+  s.hi[1] = b[1][1];
+
+  s.start = vec2(require(j, "", "start"), "start");
+  const json& goal = require(j, "", "goal");
+  s.goal_center = vec2(require(goal, "goal", "center"), "goal.center");
+  s.goal_radius = number_field(goal, "goal", "radius");
+  if (!(s.goal_radius > 0)) fail_field("goal.radius", "must be > 0");
+
+  if (j.contains("obstacles")) {
+    const json& obs = j.at("obstacles");
+    if (!obs.is_array()) fail_field("obstacles", "must be an array");
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      const std::string p = "obstacles[" + std::to_string(i) + "]";
+      const std::string t = string_field(obs[i], p, "type");
+      if (t == "box") {
+        const auto mn = vec2(require(obs[i], p, "min"), p + ".min");
+        const auto mx = vec2(require(obs[i], p, "max"), p + ".max");
+        if (!(mn[0] < mx[0] && mn[1] < mx[1])) fail_field(p, "box min must be < max");
+        s.obstacles.boxes.push_back({{mn[0], mn[1]}, {mx[0], mx[1]}});
+      } else if (t == "circle") {
+        const auto c = vec2(require(obs[i], p, "center"), p + ".center");
+        const double r = number_field(obs[i], p, "radius");
+        if (!(r > 0)) fail_field(p + ".radius", "must be > 0");
+        s.obstacles.circles.push_back({{c[0], c[1]}, r});
+      } else {
+        fail_field(p + ".type", "unknown obstacle type '" + t + "' (expected \"box\" or \"circle\")");
+      }
+    }
+  }
+
+  if (j.contains("robot")) {
+    const json& r = j.at("robot");
+    const std::string rt = string_field(r, "robot", "type");
+    if (rt != "unicycle") fail_field("robot.type", "unknown robot type '" + rt + "' (expected \"unicycle\")");
+    s.robot.speed = positive_or(r, "robot", "speed", 2.0);
+    s.robot.dt = positive_or(r, "robot", "dt", 0.01);
+  }
+
+  const json& cost = require(j, "", "cost");
+  const std::string ct = string_field(cost, "cost", "type");
+  s.epsilon = number_or(cost, "cost", "epsilon", 0.01);
+  if (!(s.epsilon >= 0)) fail_field("cost.epsilon", "must be >= 0");
+  if (ct == "integral") {
+    s.cost_type = CostType::Integral;
+    s.map = load_map(cost, "cost", base_dir, b, true);
+  } else if (ct == "mechanical_work") {
+    s.cost_type = CostType::MechanicalWork;
+    s.work.epsilon = s.epsilon;
+    s.work.mass = positive_or(cost, "cost", "mass", 9.0);
+    s.work.mu = number_or(cost, "cost", "mu", 0.001);
+    s.work.rho = number_or(cost, "cost", "rho", 1.22);
+    s.work.area = number_or(cost, "cost", "area", 0.087);
+    s.work.cd = number_or(cost, "cost", "cd", 0.05);
+    s.work.speed = positive_or(cost, "cost", "speed", s.robot.speed);
+    for (const char* k : {"mu", "rho", "area", "cd"})
+      if (number_or(cost, "cost", k, 0.0) < 0) fail_field(join("cost", k), "must be >= 0");
+    s.map = load_map(cost, "cost", base_dir, b, false);
+  } else {
+    fail_field("cost.type", "unknown cost type '" + ct + "' (expected \"integral\" or \"mechanical_work\")");
+  }
+  s.validate();
+  return s;
+}
+
+PlaneScenario load_scenario(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError("scenario file '" + file.string() + "': cannot be read");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InputError("scenario file '" + file.string() + "': malformed JSON: " + e.what());
+  }
+  try {
+    return scenario_from_json(j, file.parent_path());
+  } catch (const InputError& e) {
+    throw InputError("scenario file '" + file.string() + "': " + e.what());
+  }
+}
+
+}  // namespace carrt

@@ -1,0 +1,51 @@
+#include "carrt/engine/settings.hpp"
+
+#include <cmath>
+
+#include "carrt/engine/errors.hpp"
+
+namespace carrt {
+
+PlannerKind parse_planner_kind(std::string_view name) {
+  if (name == "rrt") return PlannerKind::Rrt;
+  if (name == "rrtstar") return PlannerKind::RrtStar;
+  if (name == "carrt-w") return PlannerKind::CarrtW;
+  if (name == "carrt-m") return PlannerKind::CarrtM;
+  throw InputError("unknown planner '" + std::string(name) +
+                   "' (expected rrt, rrtstar, carrt-w or carrt-m)");
+}
+
+std::string_view planner_name(PlannerKind kind) {
+  switch (kind) {
+    case PlannerKind::Rrt: return "rrt";
+    case PlannerKind::RrtStar: return "rrtstar";
+    case PlannerKind::CarrtW: return "carrt-w";
+    case PlannerKind::CarrtM: return "carrt-m";
+  }
+  return "?";
+}
+
+namespace {
+void require(bool ok, const char* name, const char* rule) {
+  if (!ok) throw InputError(std::string("planner setting '") + name + "' " + rule);
+}
+}  // namespace
+
+void PlannerSettings::validate() const {
+  require(std::isfinite(time_limit_s) && time_limit_s > 0, "time_limit_s", "must be > 0 seconds");
+  require(max_iterations > 0, "max_iterations", "must be > 0");
+  require(std::isfinite(range) && range > 0, "range", "must be > 0");
+  require(std::isfinite(rewire_factor) && rewire_factor > 0, "rewire_factor", "must be > 0");
+  require(goal_bias >= 0 && goal_bias < 1, "goal_bias", "must be in [0, 1)");
+  require(std::isfinite(ce_threshold) && ce_threshold > range, "ce_threshold", "(eta) must be > range (rho)");
+  require(ce_primitives >= 1, "ce_primitives", "(m) must be >= 1");
+  require(ce_elite_near > 0 && ce_elite_near <= 1, "ce_elite_near", "(eta_a) must be in (0, 1]");
+  require(ce_elite > 0 && ce_elite <= ce_elite_near, "ce_elite", "(eta_b) must be in (0, eta_a]");
+  require(ce_samples >= 2 && ce_elite * ce_samples >= 2, "ce_samples", "(N_t) must give eta_b N_t >= 2");
+  require(ce_iterations >= 1, "ce_iterations", "must be >= 1");
+  require(std::isfinite(ce_init_sigma) && ce_init_sigma > 0, "ce_init_sigma", "must be > 0");
+  require(std::isfinite(ce_min_sigma) && ce_min_sigma > 0, "ce_min_sigma", "must be > 0");
+  require(std::isfinite(u_max) && u_max > 0, "u_max", "must be > 0");
+}
+
+}  // namespace carrt

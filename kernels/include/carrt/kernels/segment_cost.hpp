@@ -1,0 +1,52 @@
+#pragma once
+// Edge-cost kernels for straight segments in the plane: every edge cost of the
+// 2-D problems goes through these functions.
+#include <cstddef>
+
+#include "carrt/kernels/grid.hpp"
+
+namespace carrt::kernels {
+
+/// Exact line integral of the bilinear, edge-clamped map along the segment
+/// a -> b: the segment is split at every grid line it crosses; inside each
+/// piece the map restricted to the line is a polynomial of degree <= 2 in the
+/// arc length, so Simpson's rule is exact there. O(number of cells crossed).
+double line_integral_exact(const Grid2& map, const double a[2], const double b[2]);
+
+/// Reference line integral by the composite midpoint rule with n equal steps
+/// (used by tests and benchmarks, not by the planners).
+double line_integral_midpoint(const Grid2& map, const double a[2], const double b[2],
+                              std::size_t steps);
+
+/// Parameters of the mechanical-work criterion (paper eqs. 6-8).
+struct MechanicalWorkParams {
+  double mass = 9.0;      // kg
+  double mu = 0.001;      // rolling friction coefficient
+  double rho = 1.22;      // fluid density, kg/m^3
+  double area = 0.087;    // frontal area, m^2
+  double cd = 0.05;       // drag coefficient
+  double speed = 2.0;     // m/s
+  double epsilon = 0.01;  // length regulariser, cost per metre
+  double max_step = 0.01; // the cost is defined as the limit of steps at most this long
+  static constexpr double kGravity = 9.81;
+  double drag_force() const { return 0.5 * rho * area * cd * speed * speed; }
+};
+
+/// Mechanical work along a -> b on the height map: the segment is cut into
+/// n = ceil(length / max_step) equal steps; each step costs
+/// max(0, m g dh + mu m g ds + F_drag ds3) + epsilon ds (ds horizontal,
+/// ds3 = sqrt(ds^2 + dh^2)). The positive part does not add over coarse steps,
+/// which is why the step bound belongs to the definition. O(n).
+double mechanical_work_segment(const Grid2& height, const MechanicalWorkParams& p,
+                               const double a[2], const double b[2]);
+
+/// One step of the mechanical-work criterion with horizontal length ds and
+/// height change dh (shared by the segment kernel and the unicycle rollouts).
+inline double mechanical_work_step(const MechanicalWorkParams& p, double ds, double dh) {
+  const double mg = p.mass * MechanicalWorkParams::kGravity;
+  const double ds3 = std::sqrt(ds * ds + dh * dh);
+  const double de = mg * dh + p.mu * mg * ds + p.drag_force() * ds3;
+  return (de > 0 ? de : 0.0) + p.epsilon * ds;
+}
+
+}  // namespace carrt::kernels

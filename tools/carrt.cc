@@ -1,0 +1,203 @@
+// The carrt command line: plan on a scenario, generate GP scenarios.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "carrt/engine/api.hpp"
+#include "carrt/kernels/rng.hpp"
+
+namespace {
+
+struct PlanOptions {
+  std::string scenario;
+  std::string planner = "carrt-w";
+  double time = 2.0;
+  std::uint64_t iterations = 0;
+  std::uint64_t seed = 1;
+  unsigned threads = 0;
+  std::string out;
+  bool quiet = false;
+  carrt::PlannerSettings settings;
+};
+
+struct GenOptions {
+  std::uint64_t seed = 1;
+  std::string name;
+  std::string out_dir = ".";
+  std::string type = "integral";
+  int obstacles = 0;
+  double length_scale = 3.0;
+  double resolution = 0.1;
+  double half_size = 15.0;
+  double height = 1.5;
+};
+
+// The best cost known at each of a few deadlines, read off the anytime trace.
+void print_table(const carrt::PlanResult& r, double budget) {
+  std::printf("%10s %12s %12s\n", "time [s]", "iterations", "best cost");
+  const double marks[] = {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100, 200, 500, 1000};
+  for (double t : marks) {
+    if (t > budget * 1.0000001) break;
+    const carrt::TraceEntry* last = nullptr;
+    for (const auto& e : r.trace)
+      if (e.t <= t) last = &e;
+    if (last) std::printf("%10.3g %12llu %12.6g\n", t, static_cast<unsigned long long>(last->iterations), last->cost);
+    else std::printf("%10.3g %12s %12s\n", t, "-", "no solution");
+  }
+  std::printf("%10.3g %12llu %12s\n", r.stats.time_s, static_cast<unsigned long long>(r.stats.iterations),
+              r.solved ? std::to_string(r.cost).c_str() : "no solution");
+}
+
+int run_plan(const PlanOptions& o) {
+  if (!(o.time > 0) || !std::isfinite(o.time)) throw carrt::InputError("--time: must be > 0 seconds");
+  const carrt::PlaneScenario scenario = carrt::load_scenario(o.scenario);
+  const carrt::PlannerKind kind = carrt::parse_planner_kind(o.planner);
+  carrt::PlannerSettings s = o.settings;
+  s.time_limit_s = o.time;
+  if (o.iterations > 0) s.max_iterations = o.iterations;
+  s.seed = o.seed;
+  s.threads = o.threads;
+  s.validate();
+  const carrt::PlanResult r = carrt::plan(scenario, kind, s);
+  const nlohmann::json j = carrt::result_to_json(r, scenario.name, kind, s);
+  if (!o.out.empty()) {
+    std::ofstream out(o.out);
+    if (!out) throw carrt::InputError("--out: cannot write '" + o.out + "'");
+    out << j.dump(1) << '\n';
+  }
+  if (!o.quiet) {
+    std::printf("scenario %s, planner %s, seed %llu, budget %g s\n", scenario.name.c_str(),
+                o.planner.c_str(), static_cast<unsigned long long>(o.seed), o.time);
+    print_table(r, o.time);
+    std::printf("vertices: T %llu, T_e %llu; CE extensions %llu\n",
+                static_cast<unsigned long long>(r.stats.vertices_t),
+                static_cast<unsigned long long>(r.stats.vertices_te),
+                static_cast<unsigned long long>(r.stats.ce_extensions));
+    if (!o.out.empty()) std::printf("result: %s\n", o.out.c_str());
+  }
+  return 0;
+}
+
+int run_gen(const GenOptions& o) {
+  if (o.name.empty()) throw carrt::InputError("--name: required");
+  if (o.type != "integral" && o.type != "mechanical_work")
+    throw carrt::InputError("--type: expected integral or mechanical_work");
+  if (!(o.half_size > 0)) throw carrt::InputError("--half-size: must be > 0");
+  if (!(o.length_scale > 0)) throw carrt::InputError("--length-scale: must be > 0");
+  if (!(o.resolution > 0) || o.resolution > o.half_size) throw carrt::InputError("--resolution: must be in (0, half-size]");
+  if (o.obstacles < 0 || o.obstacles > 100) throw carrt::InputError("--obstacles: must be in [0, 100]");
+  const double L = o.half_size;
+  const double b[2][2] = {{-L, L}, {-L, L}};
+  const bool work = o.type == "mechanical_work";
+  const auto grid = carrt::gaussian_process_grid(o.seed, o.length_scale, o.resolution, b,
+                                                 work ? 0.0 : 0.05, work ? o.height : 1.05);
+  carrt::kernels::Rng rng(o.seed, 0x5CE7);
+  // Start and goal: random, at least a full half-width apart, 1 m from the border.
+  double sx, sy, gx, gy;
+  do {
+    sx = rng.uniform(-L + 1, L - 1);
+    sy = rng.uniform(-L + 1, L - 1);
+    gx = rng.uniform(-L + 1, L - 1);
+    gy = rng.uniform(-L + 1, L - 1);
+  } while (std::hypot(gx - sx, gy - sy) < L);
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (int placed = 0, tries = 0; placed < o.obstacles && tries < 10000; ++tries) {
+    const double w = rng.uniform(0.1, 0.27) * L, h = rng.uniform(0.1, 0.27) * L;
+    const double cx = rng.uniform(-L + w, L - w), cy = rng.uniform(-L + h, L - h);
+    auto clear = [&](double px, double py) {
+      return std::abs(px - cx) > w / 2 + 1.5 || std::abs(py - cy) > h / 2 + 1.5;
+    };
+    if (!clear(sx, sy) || !clear(gx, gy)) continue;
+    obstacles.push_back({{"type", "box"}, {"min", {cx - w / 2, cy - h / 2}}, {"max", {cx + w / 2, cy + h / 2}}});
+    ++placed;
+  }
+  std::filesystem::create_directories(o.out_dir);
+  const std::string csv = o.name + (work ? "-height.csv" : "-cost.csv");
+  carrt::write_grid_csv(std::filesystem::path(o.out_dir) / csv, grid);
+  nlohmann::json j;
+  j["name"] = o.name;
+  j["space"] = {{"type", "plane"}, {"bounds", {{-L, L}, {-L, L}}}};
+  j["start"] = {sx, sy};
+  j["goal"] = {{"center", {gx, gy}}, {"radius", 1.0}};
+  j["obstacles"] = obstacles;
+  j["robot"] = {{"type", "unicycle"}, {"speed", 2.0}, {"dt", 0.01}};
+  nlohmann::json map = {{"file", csv}, {"bounds", {{-L, L}, {-L, L}}}};
+  if (work) {
+    j["cost"] = {{"type", "mechanical_work"}, {"epsilon", 0.01}, {"mass", 9.0}, {"mu", 0.001},
+                 {"rho", 1.22}, {"area", 0.087}, {"cd", 0.05}, {"speed", 2.0}, {"map", map}};
+  } else {
+    j["cost"] = {{"type", "integral"}, {"epsilon", 0.01}, {"map", map}};
+  }
+  j["generator"] = {{"tool", "carrt gen"}, {"seed", o.seed}, {"length_scale", o.length_scale},
+                    {"resolution", o.resolution}};
+  const auto json_path = std::filesystem::path(o.out_dir) / (o.name + ".json");
+  std::ofstream out(json_path);
+  if (!out) throw carrt::InputError("cannot write '" + json_path.string() + "'");
+  out << j.dump(2) << '\n';
+  out.close();
+  carrt::load_scenario(json_path);  // what we write must load
+  std::printf("%s\n", json_path.string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"carrt: cost-aware sampling-based motion planning (RRT, RRT*, CARRT*)"};
+  app.set_version_flag("--version", std::string("carrt ") + carrt::version());
+  app.require_subcommand(1);
+
+  PlanOptions po;
+  auto* plan = app.add_subcommand("plan", "Plan on a scenario file and write the result JSON");
+  plan->add_option("scenario", po.scenario, "Scenario JSON file")->required();
+  plan->add_option("--planner", po.planner, "rrt, rrtstar, carrt-w or carrt-m")->capture_default_str();
+  plan->add_option("--time", po.time, "Wall-clock budget in seconds (> 0)")->capture_default_str();
+  plan->add_option("--iterations", po.iterations, "Iteration limit (0: none)");
+  plan->add_option("--seed", po.seed, "Random seed")->capture_default_str();
+  plan->add_option("--threads", po.threads, "Worker threads for CE sample evaluation (0: all cores)");
+  plan->add_option("--out", po.out, "Write the result JSON here");
+  plan->add_flag("--quiet", po.quiet, "Print nothing on success");
+  plan->add_option("--range", po.settings.range, "Steering range rho")->capture_default_str();
+  plan->add_option("--rewire-factor", po.settings.rewire_factor, "gamma / gamma* of Theorem 3")->capture_default_str();
+  plan->add_option("--goal-bias", po.settings.goal_bias, "Probability of sampling the goal")->capture_default_str();
+  plan->add_option("--ce-threshold", po.settings.ce_threshold, "eta: long-extension distance")->capture_default_str();
+  plan->add_option("--ce-primitives", po.settings.ce_primitives, "m: primitives per CE path")->capture_default_str();
+  plan->add_option("--ce-samples", po.settings.ce_samples, "N_t: CE samples per iteration")->capture_default_str();
+  plan->add_option("--ce-iterations", po.settings.ce_iterations, "N_iter: CE iterations")->capture_default_str();
+  plan->add_option("--ce-elite", po.settings.ce_elite, "eta_b: elite fraction by cost")->capture_default_str();
+  plan->add_option("--ce-elite-near", po.settings.ce_elite_near, "eta_a: fraction kept by terminal distance")->capture_default_str();
+
+  GenOptions go;
+  auto* gen = app.add_subcommand("gen", "Write a Gaussian-process scenario (grid CSV + JSON) from a seed");
+  gen->add_option("--seed", go.seed, "Random seed of the map, start, goal and obstacles")->capture_default_str();
+  gen->add_option("--name", go.name, "Scenario name (file stem)")->required();
+  gen->add_option("--out-dir", go.out_dir, "Output directory")->capture_default_str();
+  gen->add_option("--type", go.type, "integral (P1 costmap) or mechanical_work (P2 terrain)")->capture_default_str();
+  gen->add_option("--obstacles", go.obstacles, "Number of random boxes")->capture_default_str();
+  gen->add_option("--length-scale", go.length_scale, "GP squared-exponential length scale")->capture_default_str();
+  gen->add_option("--resolution", go.resolution, "Grid spacing")->capture_default_str();
+  gen->add_option("--half-size", go.half_size, "The plane is [-h, h]^2")->capture_default_str();
+  gen->add_option("--height", go.height, "Terrain: heights span [0, height]")->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    if (*plan) return run_plan(po);
+    if (*gen) return run_gen(go);
+  } catch (const carrt::InputError& e) {
+    std::fprintf(stderr, "carrt: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "carrt: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
