@@ -1,1 +1,12 @@
+# Google Benchmark binaries; each gets a CTest smoke run with a tiny min time.
+function(carrt_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE carrt::engine benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE CARRT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  carrt_arch_flags(${name})
+  if(CARRT_BUILD_TESTS)
+    add_test(NAME ${name}_smoke COMMAND ${name} --benchmark_min_time=0.001 --benchmark_filter=.)
+  endif()
+endfunction()
 
+carrt_add_benchmark(planner_bench planner_bench.cc)

@@ -86,9 +86,12 @@ int run_gen(const GenOptions& o) {
   if (o.name.empty()) throw carrt::InputError("--name: required");
   if (o.type != "integral" && o.type != "mechanical_work")
     throw carrt::InputError("--type: expected integral or mechanical_work");
-  if (!(o.half_size > 0)) throw carrt::InputError("--half-size: must be > 0");
+  // Start and goal are drawn 1 from the border and at least half-size apart: below 2 that may never happen.
+  if (!(o.half_size >= 2)) throw carrt::InputError("--half-size: must be >= 2");
   if (!(o.length_scale > 0)) throw carrt::InputError("--length-scale: must be > 0");
   if (!(o.resolution > 0) || o.resolution > o.half_size) throw carrt::InputError("--resolution: must be in (0, half-size]");
+  if (!(2 * o.half_size / o.resolution + 1 <= 5001))
+    throw carrt::InputError("--resolution: too fine for --half-size (more than 5001 grid points along an axis)");
   if (o.obstacles < 0 || o.obstacles > 100) throw carrt::InputError("--obstacles: must be in [0, 100]");
   const double L = o.half_size;
   const double b[2][2] = {{-L, L}, {-L, L}};

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -87,7 +88,7 @@ std::shared_ptr<const kernels::Grid2> load_map(const json& cost, const std::stri
   kernels::Grid2 grid;
   if (type == "gp") {
     const json& seed = require(m, mp, "seed");
-    if (!seed.is_number_integer() || seed.get<long long>() < 0)
+    if (!seed.is_number_integer() || (!seed.is_number_unsigned() && seed.get<long long>() < 0))
       fail_field(join(mp, "seed"), "must be a non-negative integer");
     const double ls = positive_or(m, mp, "length_scale", 3.0);
     const double res = positive_or(m, mp, "resolution", 0.1);
@@ -98,8 +99,12 @@ std::shared_ptr<const kernels::Grid2> load_map(const json& cost, const std::stri
       range[0] = r[0];
       range[1] = r[1];
     }
-    const double cells = (b[0][1] - b[0][0]) / res * (b[1][1] - b[1][0]) / res;
-    if (cells > 2.5e7) fail_field(join(mp, "resolution"), "too fine for the bounds (more than 2.5e7 cells)");
+    // Grid points per axis as gaussian_process_grid counts them; each axis also
+    // needs a dense n x n kernel factor, so both the total and each axis are capped.
+    const double nx = std::max(std::round((b[0][1] - b[0][0]) / res) + 1, 2.0);
+    const double ny = std::max(std::round((b[1][1] - b[1][0]) / res) + 1, 2.0);
+    if (!(nx * ny <= 2.5e7) || !(nx <= 5001) || !(ny <= 5001))
+      fail_field(join(mp, "resolution"), "too fine for the bounds (more than 2.5e7 cells or 5001 points along an axis)");
     grid = gaussian_process_grid(seed.get<std::uint64_t>(), ls, res, b, range[0], range[1]);
   } else if (type == "file") {
     const std::string file = string_field(m, mp, "file");
@@ -118,7 +123,8 @@ std::shared_ptr<const kernels::Grid2> load_map(const json& cost, const std::stri
 
 kernels::Grid2 read_grid_csv(const std::filesystem::path& file, const double bounds[2][2]) {
   std::ifstream in(file);
-  if (!in) throw InputError("grid file '" + file.string() + "': cannot be read");
+  if (!in || std::filesystem::is_directory(file))
+    throw InputError("grid file '" + file.string() + "': cannot be read");
   kernels::Grid2 g;
   g.xmin = bounds[0][0];
   g.xmax = bounds[0][1];
@@ -200,7 +206,9 @@ kernels::Grid2 gaussian_process_grid(std::uint64_t seed, double length_scale, do
     for (Eigen::Index i = 0; i < N; ++i)
       for (Eigen::Index j = 0; j < N; ++j) {
         const double d = static_cast<double>(i - j) * h;
-        k(i, j) = std::exp(-0.5 * d * d / (length_scale * length_scale));
+        // The diagonal is set directly: with a length scale so small that its
+        // square underflows, 0 / 0 would make it NaN.
+        k(i, j) = i == j ? 1.0 : std::exp(-0.5 * d * d / (length_scale * length_scale));
       }
     // The SE kernel is numerically singular on a fine grid; a small jitter keeps the
     // factor unique (hence reproducible) at a noise level far below the signal.
@@ -330,7 +338,8 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
 
 PlaneScenario load_scenario(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw InputError("scenario file '" + file.string() + "': cannot be read");
+  if (!in || std::filesystem::is_directory(file))
+    throw InputError("scenario file '" + file.string() + "': cannot be read");
   json j;
   try {
     j = json::parse(in);

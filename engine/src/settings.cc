@@ -46,6 +46,7 @@ void PlannerSettings::validate() const {
   require(std::isfinite(ce_init_sigma) && ce_init_sigma > 0, "ce_init_sigma", "must be > 0");
   require(std::isfinite(ce_min_sigma) && ce_min_sigma > 0, "ce_min_sigma", "must be > 0");
   require(std::isfinite(u_max) && u_max > 0, "u_max", "must be > 0");
+  require(std::isfinite(ce_heading_sigma) && ce_heading_sigma >= 0, "ce_heading_sigma", "must be >= 0");
 }
 
 }  // namespace carrt

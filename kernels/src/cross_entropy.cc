@@ -21,23 +21,31 @@ std::vector<std::size_t> select_smallest(const std::vector<double>& scores, std:
   return idx;
 }
 
-void refit_gaussians(const std::vector<const double*>& elites, std::size_t m, std::size_t k,
-                     double min_var, GaussianPrimitives& out) {
+void refit_gaussians(const std::vector<const double*>& elites, double min_var, GaussianPrimitives& g) {
   const auto n = static_cast<double>(elites.size());
-  out.mean.assign(m, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(k)));
-  out.cov.assign(m, Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k)));
-  for (std::size_t j = 0; j < m; ++j) {
-    auto& mu = out.mean[j];
-    for (const double* e : elites) mu += Eigen::Map<const Eigen::VectorXd>(e + j * k, static_cast<Eigen::Index>(k));
+  std::size_t off = 0;
+  for (std::size_t j = 0; j < g.mean.size(); ++j) {
+    const auto k = g.mean[j].size();
+    Eigen::VectorXd mu = Eigen::VectorXd::Zero(k);
+    for (const double* e : elites) mu += Eigen::Map<const Eigen::VectorXd>(e + off, k);
     mu /= n;
-    auto& s = out.cov[j];
+    Eigen::MatrixXd s = Eigen::MatrixXd::Zero(k, k);
     for (const double* e : elites) {
-      const Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(e + j * k, static_cast<Eigen::Index>(k)) - mu;
+      const Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(e + off, k) - mu;
       s += d * d.transpose();
     }
     s /= n;
     s.diagonal().array() += min_var;
+    g.mean[j] = mu;
+    g.cov[j] = s;
+    off += static_cast<std::size_t>(k);
   }
+}
+
+std::size_t parameter_count(const GaussianPrimitives& g) {
+  std::size_t n = 0;
+  for (const auto& m : g.mean) n += static_cast<std::size_t>(m.size());
+  return n;
 }
 
 std::vector<Eigen::MatrixXd> cholesky_factors(const GaussianPrimitives& g) {

@@ -87,6 +87,7 @@ class Planner {
     const double zeta = std::pow(std::numbers::pi, d / 2) / std::tgamma(d / 2 + 1);
     gamma_ = s_.rewire_factor * std::pow(2 * (1 + 1 / d), 1 / d) *
              std::pow(problem_.free_volume() / zeta, 1 / d);
+    start_clock();
   }
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;
@@ -94,9 +95,7 @@ class Planner {
   /// Grows the trees until the time limit or the iteration limit and returns
   /// the cheapest goal-reaching path of T_e.
   PlanResult solve() {
-    t0_ = Clock::now();
-    deadline_ = t0_ + std::chrono::duration_cast<Clock::duration>(
-                          std::chrono::duration<double>(s_.time_limit_s));
+    start_clock();
     if (tree_.size() == 0) add_vertex(problem_.start, kNoVertex, 0.0, true);
     while (stats_.iterations < s_.max_iterations && !out_of_time()) {
       iterate();
@@ -133,6 +132,11 @@ class Planner {
     signed char valid;  // -1 unknown, 0 colliding, 1 free
   };
 
+  void start_clock() {
+    t0_ = Clock::now();
+    deadline_ = t0_ + std::chrono::duration_cast<Clock::duration>(
+                          std::chrono::duration<double>(std::min(s_.time_limit_s, 1e9)));
+  }
   bool carrt() const { return kind_ == PlannerKind::CarrtW || kind_ == PlannerKind::CarrtM; }
   bool out_of_time() const { return Clock::now() >= deadline_; }
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
@@ -367,7 +371,7 @@ class Planner {
       }
       evaluate_parallel(N, [&](std::size_t i) { costs[i] = polyline_cost(&buf[i * P]); });
       const auto elite = kernels::select_smallest(costs, elite_count());
-      refit(elite, elite.empty() ? kInf : costs[elite.back()], buf, P, k, best, best_cost, g);
+      refit(elite, elite.empty() ? kInf : costs[elite.back()], buf, P, best, best_cost, g);
       if (!elite.empty() && costs[elite[0]] < best_cost) {
         best_cost = costs[elite[0]];
         std::copy(&buf[elite[0] * P], &buf[elite[0] * P] + P, best.begin());
@@ -394,8 +398,7 @@ class Planner {
   /// Eqs. (3)/(4): refit the Gaussians on the elites, with the best sample so
   /// far taking the place of the worst elite when it is cheaper.
   void refit(const std::vector<std::size_t>& elite, double worst_elite_cost,
-             const std::vector<double>& buf, std::size_t P,
-             std::size_t k, const std::vector<double>& best, double best_cost,
+             const std::vector<double>& buf, std::size_t P, const std::vector<double>& best, double best_cost,
              kernels::GaussianPrimitives& g) const {
     std::vector<const double*> ptrs;
     for (const auto e : elite) ptrs.push_back(&buf[e * P]);
@@ -404,7 +407,7 @@ class Planner {
       else if (best_cost < worst_elite_cost) ptrs.back() = best.data();
     }
     if (ptrs.size() < 2) return;  // too few feasible samples: keep the distribution
-    kernels::refit_gaussians(ptrs, g.mean.size(), k, s_.ce_min_sigma * s_.ce_min_sigma, g);
+    kernels::refit_gaussians(ptrs, s_.ce_min_sigma * s_.ce_min_sigma, g);
   }
 
   template <class F>
@@ -417,10 +420,12 @@ class Planner {
   }
 
   // ---- CE_Extend with unicycle motion primitives (CARRT*(M)) -----------------
+  // Parameters of one sample: [heading offset at x_nearest, u_1, t_1, ..., u_m, t_m].
+  // The tree stores positions only, so the initial heading is free and optimised too.
   CeOutcome ce_motion(const State& from, const State& to) {
     CeOutcome out;
     if constexpr (kHasUnicycle) {
-      const std::size_t m = s_.ce_primitives, k = 2, P = m * k, N = s_.ce_samples;
+      const std::size_t m = s_.ce_primitives, P = 1 + 2 * m, N = s_.ce_samples;
       kernels::UnicycleParams up = problem_.robot;
       up.u_max = s_.u_max;
       const double dist = distance(from, to);
@@ -428,6 +433,8 @@ class Planner {
       const double t0 = dist / up.speed / static_cast<double>(m);
       up.t_max = 4.0 * t0;
       kernels::GaussianPrimitives g;
+      g.mean.push_back(Eigen::VectorXd::Zero(1));
+      g.cov.push_back(Eigen::MatrixXd::Constant(1, 1, s_.ce_heading_sigma * s_.ce_heading_sigma));
       for (std::size_t j = 0; j < m; ++j) {
         g.mean.push_back(Eigen::Vector2d(0.0, t0));
         g.cov.push_back(Eigen::Vector2d(s_.u_max * s_.u_max, t0 * t0).asDiagonal());
@@ -436,7 +443,7 @@ class Planner {
       auto roll = [&](const double* w, double* end_dist, std::vector<double>* pts) {
         double ex = from[0], ey = from[1];
         const double c = kernels::rollout_unicycle(
-            up, from[0], from[1], theta0, w, m,
+            up, from[0], from[1], theta0 + w[0], w + 1, m,
             [&](double x0, double y0, double x1, double y1) {
               ex = x1;
               ey = y1;
@@ -446,42 +453,45 @@ class Planner {
         if (end_dist) *end_dist = std::hypot(ex - to[0], ey - to[1]);
         return c;
       };
+      // "Close to the goal region" (layer 1) means ending within arrive_tol of x_rand.
       const double arrive_tol = s_.range;
-      std::vector<double> best(P), buf(N * P), costs(N), ends(N);
-      for (std::size_t j = 0; j < m; ++j) {
-        best[2 * j] = 0.0;
-        best[2 * j + 1] = t0;
-      }
+      std::vector<double> best(P, 0.0), buf(N * P), costs(N), ends(N);
+      for (std::size_t j = 0; j < m; ++j) best[2 + 2 * j] = t0;
       double best_end = 0;
       double best_cost = roll(best.data(), &best_end, nullptr);  // straight towards x_rand
       if (best_end > arrive_tol) best_cost = kInf;
-      std::vector<double> closest(P);
-      double closest_end = kInf;
+      std::vector<double> closest(best);
+      double closest_end = std::isfinite(best_cost) ? best_end : kInf;
+      const auto n_near = std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(s_.ce_elite_near * static_cast<double>(N))));
       for (unsigned it = 0; it < s_.ce_iterations && !out_of_time(); ++it) {
         const auto chol = kernels::cholesky_factors(g);
         for (std::size_t i = 0; i < N; ++i) {
           double* w = &buf[i * P];
           kernels::sample_gaussians(g, chol, rng_, w);
+          w[0] = std::clamp(w[0], -std::numbers::pi, std::numbers::pi);
           for (std::size_t j = 0; j < m; ++j) {
-            w[2 * j] = std::clamp(w[2 * j], -up.u_max, up.u_max);
-            w[2 * j + 1] = std::clamp(w[2 * j + 1], 0.0, up.t_max);
+            w[1 + 2 * j] = std::clamp(w[1 + 2 * j], -up.u_max, up.u_max);
+            w[2 + 2 * j] = std::clamp(w[2 + 2 * j], 0.0, up.t_max);
           }
         }
         evaluate_parallel(N, [&](std::size_t i) { costs[i] = roll(&buf[i * P], &ends[i], nullptr); });
-        // Layer 1: the eta_a N_t feasible samples ending closest to x_rand.
+        // Layer 1: at most eta_a N_t feasible samples, those ending within
+        // arrive_tol of x_rand; while fewer than two arrive, the closest ones.
         std::vector<double> end_score(N);
         for (std::size_t i = 0; i < N; ++i) end_score[i] = std::isfinite(costs[i]) ? ends[i] : kInf;
-        const auto near_set = kernels::select_smallest(
-            end_score, std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(s_.ce_elite_near * N))));
+        auto near_set = kernels::select_smallest(end_score, n_near);
         if (!near_set.empty() && ends[near_set[0]] < closest_end) {
           closest_end = ends[near_set[0]];
           std::copy(&buf[near_set[0] * P], &buf[near_set[0] * P] + P, closest.begin());
         }
+        std::size_t arrived = 0;
+        while (arrived < near_set.size() && ends[near_set[arrived]] <= arrive_tol) ++arrived;
+        if (arrived >= 2) near_set.resize(arrived);
         // Layer 2: the eta_b N_t cheapest of those.
         std::vector<double> layer2(N, kInf);
         for (const auto i : near_set) layer2[i] = costs[i];
         const auto elite = kernels::select_smallest(layer2, elite_count());
-        refit(elite, elite.empty() ? kInf : costs[elite.back()], buf, P, k, best, best_cost, g);
+        refit(elite, elite.empty() ? kInf : costs[elite.back()], buf, P, best, best_cost, g);
         for (const auto e : elite)
           if (ends[e] <= arrive_tol && costs[e] < best_cost) {
             best_cost = costs[e];
@@ -489,8 +499,8 @@ class Planner {
           }
         out.best_by_iteration.push_back(best_cost);
       }
-      const std::vector<double>& chosen = std::isfinite(best_cost) ? best : closest;
       if (!std::isfinite(best_cost) && !std::isfinite(closest_end)) return out;
+      const std::vector<double>& chosen = std::isfinite(best_cost) ? best : closest;
       std::vector<double> pts;
       out.cost = roll(chosen.data(), nullptr, &pts);
       if (!std::isfinite(out.cost)) return out;

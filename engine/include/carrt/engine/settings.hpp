@@ -36,6 +36,7 @@ struct PlannerSettings {
   double ce_init_sigma = 0.5;      // waypoints: initial std. dev. = this * ||x_rand - x_nearest||
   double ce_min_sigma = 1e-3;      // floor on every refitted std. dev.
   double u_max = 1.5707963267948966;  // motion primitives: |angular velocity| bound, rad/s
+  double ce_heading_sigma = 1.0;      // motion primitives: initial std. dev. of the start heading, rad
 
   /// Throws InputError naming the first invalid parameter.
   void validate() const;

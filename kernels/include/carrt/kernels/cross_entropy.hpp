@@ -9,9 +9,10 @@
 
 namespace carrt::kernels {
 
-/// One Gaussian per primitive j: mean[j] (k) and covariance cov[j] (k x k),
-/// where k is the parameter size of one primitive (a waypoint's dimension, or
-/// 2 for a (control, duration) pair).
+/// One Gaussian per primitive j: mean[j] (k_j) and covariance cov[j] (k_j x k_j),
+/// where k_j is the parameter size of primitive j (a waypoint's dimension, 2 for
+/// a (control, duration) pair, 1 for an initial heading). A sample is the
+/// concatenation of all primitives' parameters.
 struct GaussianPrimitives {
   std::vector<Eigen::VectorXd> mean;
   std::vector<Eigen::MatrixXd> cov;
@@ -21,12 +22,14 @@ struct GaussianPrimitives {
 /// deterministic); +inf scores are never selected. O(n log n).
 std::vector<std::size_t> select_smallest(const std::vector<double>& scores, std::size_t count);
 
-/// Refits mean and covariance of every primitive from the elite samples
-/// (maximum-likelihood, eqs. 3-4). samples[e] holds the concatenated primitive
-/// parameters of elite e (m * k values). A floor `min_var` is added to the
-/// diagonal so the next sampling step never sees a singular matrix.
-void refit_gaussians(const std::vector<const double*>& elites, std::size_t m, std::size_t k,
-                     double min_var, GaussianPrimitives& out);
+/// Refits mean and covariance of every primitive of `g` from the elite samples
+/// (maximum-likelihood, eqs. 3-4); elites[e] points at the concatenated
+/// parameters of elite e. A floor `min_var` is added to the diagonal so the
+/// next sampling step never sees a singular matrix.
+void refit_gaussians(const std::vector<const double*>& elites, double min_var, GaussianPrimitives& g);
+
+/// Total parameter count of one sample.
+std::size_t parameter_count(const GaussianPrimitives& g);
 
 /// Draws one sample of all primitives: out[j*k + i]. Uses the Cholesky factor of
 /// each covariance (computed once per iteration by `cholesky_factors`).

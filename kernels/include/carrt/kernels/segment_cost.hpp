@@ -1,6 +1,7 @@
 #pragma once
 // Edge-cost kernels for straight segments in the plane: every edge cost of the
 // 2-D problems goes through these functions.
+#include <cmath>
 #include <cstddef>
 
 #include "carrt/kernels/grid.hpp"
@@ -32,8 +33,9 @@ struct MechanicalWorkParams {
   double drag_force() const { return 0.5 * rho * area * cd * speed * speed; }
 };
 
-/// Mechanical work along a -> b on the height map: the segment is cut into
-/// n = ceil(length / max_step) equal steps; each step costs
+/// Mechanical work along a -> b on the height map: the segment is cut at the
+/// grid lines it crosses and each piece into equal steps of at most max_step;
+/// each step costs
 /// max(0, m g dh + mu m g ds + F_drag ds3) + epsilon ds (ds horizontal,
 /// ds3 = sqrt(ds^2 + dh^2)). The positive part does not add over coarse steps,
 /// which is why the step bound belongs to the definition. O(n).

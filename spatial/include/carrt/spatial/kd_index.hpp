@@ -1,10 +1,15 @@
 #pragma once
 // Nearest / k-nearest / radius search over a subset of a node arena's points,
 // growing one point at a time, without copying the points.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
+// nanoflann 1.4.3 trips GCC's -Wmaybe-uninitialized inside its own bounding-box code.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <nanoflann.hpp>
+#pragma GCC diagnostic pop
 #include <utility>
 #include <vector>
 
@@ -25,7 +30,7 @@ class KdIndex {
 
   void insert(std::uint32_t id) {
     ids_.push_back(id);
-    const auto k = ids_.size() - 1;
+    const auto k = static_cast<std::uint32_t>(ids_.size() - 1);
     tree_->addPoints(k, k);
   }
 

@@ -1,0 +1,40 @@
+// Whole-planner throughput: iterations per second on a shipped P1 scenario.
+#include <benchmark/benchmark.h>
+
+#include "carrt/engine/api.hpp"
+
+namespace {
+
+const carrt::PlaneScenario& p1_scenario() {
+  static const carrt::PlaneScenario s = carrt::load_scenario(CARRT_SCENARIO_DIR "/p1-s1.json");
+  return s;
+}
+
+void run_planner(benchmark::State& state, carrt::PlannerKind kind) {
+  carrt::PlannerSettings s;
+  s.time_limit_s = 1e6;
+  s.max_iterations = static_cast<std::uint64_t>(state.range(0));
+  s.threads = 1;
+  std::uint64_t iterations = 0;
+  for (auto _ : state) {
+    const carrt::PlanResult r = carrt::plan(p1_scenario(), kind, s);
+    benchmark::DoNotOptimize(r.cost);
+    iterations += r.stats.iterations;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(iterations));
+  state.counters["iterations/s"] = benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
+}
+
+void BM_Plan_RrtStar(benchmark::State& state) { run_planner(state, carrt::PlannerKind::RrtStar); }
+void BM_Plan_CarrtW(benchmark::State& state) { run_planner(state, carrt::PlannerKind::CarrtW); }
+void BM_Plan_CarrtM(benchmark::State& state) { run_planner(state, carrt::PlannerKind::CarrtM); }
+void BM_Plan_Rrt(benchmark::State& state) { run_planner(state, carrt::PlannerKind::Rrt); }
+
+BENCHMARK(BM_Plan_Rrt)->Arg(20000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Plan_RrtStar)->Arg(20000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Plan_CarrtW)->Arg(20000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Plan_CarrtM)->Arg(20000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

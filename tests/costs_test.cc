@@ -1,0 +1,151 @@
+// Edge-cost kernels against closed forms and an independent fine-step reference.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "carrt/kernels/rng.hpp"
+#include "carrt/kernels/segment_cost.hpp"
+#include "carrt/engine/plane_problem.hpp"
+#include "test_support.hpp"
+
+namespace carrt {
+namespace {
+
+using kernels::Grid2;
+
+Grid2 constant_grid(double c) {
+  return test::grid_from(31, 31, -15, 15, [c](double, double) { return c; });
+}
+
+Grid2 random_grid(std::uint64_t seed, std::size_t n) {
+  Grid2 g;
+  g.rows = g.cols = n;
+  g.xmin = g.ymin = -3;
+  g.xmax = g.ymax = 3;
+  kernels::Rng rng(seed);
+  for (std::size_t i = 0; i < n * n; ++i) g.values.push_back(rng.uniform(0.05, 1.05));
+  return g;
+}
+
+TEST(IntegralCost, ConstantMapIsConstantTimesLength) {
+  for (double c : {0.7, 2.5}) {
+    const Grid2 g = constant_grid(c);
+    kernels::Rng rng(11);
+    for (int t = 0; t < 200; ++t) {
+      const double a[2] = {rng.uniform(-20, 20), rng.uniform(-20, 20)};
+      const double b[2] = {rng.uniform(-20, 20), rng.uniform(-20, 20)};
+      const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+      EXPECT_NEAR(kernels::line_integral_exact(g, a, b), c * len, 1e-12 * (1 + len));
+    }
+  }
+}
+
+TEST(IntegralCost, PolylineOnConstantMapIsCPlusEpsilonTimesLength) {
+  auto s = test::plane_scenario(test::grid_from(11, 11, -5, 5, [](double, double) { return 0.3; }),
+                                {-4, -4}, {4, 4}, 0.5, CostType::Integral, 0.01);
+  const auto p = make_integral_problem(s);
+  const std::vector<Point2> pts = {{-4, -4}, {-1, 2}, {0.5, -3}, {4, 4}};
+  double length = 0, cost = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    length += std::hypot(pts[i][0] - pts[i - 1][0], pts[i][1] - pts[i - 1][1]);
+    cost += p.objective.motion_cost(pts[i - 1], pts[i]).value;
+  }
+  EXPECT_NEAR(cost, (0.3 + 0.01) * length, 1e-12 * length);
+}
+
+TEST(IntegralCost, BilinearEqualsGridAtGridPoints) {
+  const Grid2 g = random_grid(3, 17);
+  for (std::size_t i = 0; i < g.rows; ++i)
+    for (std::size_t j = 0; j < g.cols; ++j)
+      EXPECT_NEAR(g.sample(g.xmin + static_cast<double>(j) * g.hx(), g.ymin + static_cast<double>(i) * g.hy()),
+                  g.at(i, j), 1e-14);
+}
+
+TEST(IntegralCost, ExactOnAGlobalBilinearFunction) {
+  // f = 1 + 0.2x - 0.3y + 0.05xy is reproduced exactly by bilinear interpolation,
+  // so the line integral has a closed form.
+  const Grid2 g = test::grid_from(13, 13, -3, 3, [](double x, double y) { return 1 + 0.2 * x - 0.3 * y + 0.05 * x * y; });
+  const double a[2] = {-2.7, 1.3}, b[2] = {2.2, -2.9};
+  const double dx = b[0] - a[0], dy = b[1] - a[1], len = std::hypot(dx, dy);
+  // integral over t in [0,1] of f(a + t d) dt, times the length
+  const double c0 = 1 + 0.2 * a[0] - 0.3 * a[1] + 0.05 * a[0] * a[1];
+  const double c1 = 0.2 * dx - 0.3 * dy + 0.05 * (a[0] * dy + a[1] * dx);
+  const double c2 = 0.05 * dx * dy;
+  const double exact = len * (c0 + c1 / 2 + c2 / 3);
+  EXPECT_NEAR(kernels::line_integral_exact(g, a, b), exact, 1e-12);
+}
+
+TEST(IntegralCost, ExactAgreesWithFineMidpointOnRandomMaps) {
+  const Grid2 g = random_grid(5, 25);
+  kernels::Rng rng(7);
+  for (int t = 0; t < 100; ++t) {
+    // Include segments that leave the map bounds, where values clamp.
+    const double a[2] = {rng.uniform(-4, 4), rng.uniform(-4, 4)};
+    const double b[2] = {rng.uniform(-4, 4), rng.uniform(-4, 4)};
+    const double exact = kernels::line_integral_exact(g, a, b);
+    const double fine = kernels::line_integral_midpoint(g, a, b, 200000);
+    EXPECT_NEAR(exact, fine, 1e-6 * (1 + std::abs(fine))) << "segment " << t;
+  }
+}
+
+TEST(IntegralCost, AxisAlignedAndGridLineSegments) {
+  const Grid2 g = random_grid(9, 7);
+  const double cases[][4] = {{-3, -3, 3, -3}, {-2, -2, -2, 2}, {-3, 0, 3, 0}, {1, 1, 1, 1}, {-3, -3, 3, 3}, {3, 3, -3, -3}};
+  for (const auto& c : cases) {
+    const double a[2] = {c[0], c[1]}, b[2] = {c[2], c[3]};
+    EXPECT_NEAR(kernels::line_integral_exact(g, a, b), kernels::line_integral_midpoint(g, a, b, 200000), 1e-6);
+  }
+}
+
+TEST(MechanicalWork, UniformRampUphillMatchesClosedForm) {
+  constexpr double k = 0.2;
+  const Grid2 g = test::grid_from(21, 21, -10, 10, [](double x, double) { return k * x; });
+  kernels::MechanicalWorkParams p;
+  const double a[2] = {-5, 1}, b[2] = {5, 1};
+  const double mg = p.mass * 9.81, L = 10;
+  const double expected = L * (mg * k + p.mu * mg + p.drag_force() * std::sqrt(1 + k * k) + p.epsilon);
+  EXPECT_NEAR(kernels::mechanical_work_segment(g, p, a, b), expected, 1e-9 * expected);
+}
+
+TEST(MechanicalWork, SteepDescentCostsOnlyEpsilonTimesLength) {
+  constexpr double k = 0.5;
+  const Grid2 g = test::grid_from(21, 21, -10, 10, [](double x, double y) { return k * x + 0.0 * y; });
+  kernels::MechanicalWorkParams p;
+  const double a[2] = {6, -2}, b[2] = {-6, 3};  // downhill in x
+  const double len = std::hypot(12.0, 5.0);
+  EXPECT_NEAR(kernels::mechanical_work_segment(g, p, a, b), p.epsilon * len, 1e-12);
+}
+
+TEST(MechanicalWork, DirectionMatters) {
+  const Grid2 g = test::grid_from(21, 21, -10, 10, [](double x, double) { return 0.3 * x; });
+  kernels::MechanicalWorkParams p;
+  const double a[2] = {-3, 0}, b[2] = {3, 0};
+  EXPECT_GT(kernels::mechanical_work_segment(g, p, a, b), 10 * kernels::mechanical_work_segment(g, p, b, a));
+}
+
+TEST(MechanicalWork, CentimetreStepsAreConvergedWithinOnePercent) {
+  const Grid2 g = random_grid(13, 31);
+  kernels::MechanicalWorkParams coarse, fine;
+  fine.max_step = 1e-4;
+  kernels::Rng rng(2);
+  for (int t = 0; t < 50; ++t) {
+    const double a[2] = {rng.uniform(-3, 3), rng.uniform(-3, 3)};
+    const double b[2] = {rng.uniform(-3, 3), rng.uniform(-3, 3)};
+    const double c = kernels::mechanical_work_segment(g, coarse, a, b);
+    const double f = kernels::mechanical_work_segment(g, fine, a, b);
+    EXPECT_NEAR(c, f, 0.01 * f);
+  }
+}
+
+TEST(MechanicalWork, MatchesIndependentReference) {
+  auto s = test::plane_scenario(random_grid(17, 31), {-2, -2}, {2, 2}, 0.5, CostType::MechanicalWork);
+  const auto p = make_work_problem(s);
+  const std::vector<std::vector<double>> path = {{-2, -2}, {0.3, -1.7}, {1.1, 0.4}, {2, 2}};
+  double cost = 0;
+  for (std::size_t i = 1; i < path.size(); ++i)
+    cost += p.objective.motion_cost({path[i - 1][0], path[i - 1][1]}, {path[i][0], path[i][1]}).value;
+  EXPECT_NEAR(cost, test::ref_path_cost(s, path, 1e-3), 0.01 * cost);
+}
+
+}  // namespace
+}  // namespace carrt

@@ -1,0 +1,232 @@
+// Planner behaviour: tree invariants, CE_Extend, convergence, determinism.
+#include "carrt/engine/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "carrt/engine/api.hpp"
+#include "carrt/engine/plane_problem.hpp"
+#include "test_support.hpp"
+
+namespace carrt {
+namespace {
+
+PlaneScenario bumpy_with_obstacles(CostType type) {
+  auto map = test::grid_from(61, 61, -15, 15, [](double x, double y) {
+    return 0.55 + 0.5 * std::sin(0.4 * x) * std::cos(0.3 * y);
+  });
+  auto s = test::plane_scenario(std::move(map), {-11, -9}, {11, 10}, 1.0, type);
+  s.obstacles.boxes.push_back({{-4, -3}, {1, 4}});
+  s.obstacles.boxes.push_back({{4, 5}, {9, 7}});
+  s.obstacles.circles.push_back({{5, -4}, 2.0});
+  return s;
+}
+
+PlannerSettings iterations(std::uint64_t n, std::uint64_t seed = 1) {
+  PlannerSettings s;
+  s.time_limit_s = 1e6;  // the iteration limit ends every test solve
+  s.max_iterations = n;
+  s.seed = seed;
+  s.threads = 1;
+  return s;
+}
+
+template <class Problem>
+void check_tree_invariants(const Problem& p, const TreeArena<2>& t) {
+  ASSERT_GT(t.size(), 100u);
+  std::size_t in_t = 0;
+  for (std::uint32_t v = 0; v < t.size(); ++v) {
+    const auto par = t.parent[v];
+    in_t += t.in_t[v];
+    if (v == 0) {
+      EXPECT_EQ(par, kNoVertex);
+      EXPECT_TRUE(t.in_t[0]);
+      continue;
+    }
+    ASSERT_NE(par, kNoVertex) << v;
+    // T is a subtree of T_e: a vertex of T hangs below a vertex of T.
+    if (t.in_t[v]) {
+      EXPECT_TRUE(t.in_t[par]) << "vertex " << v;
+    }
+    // Stored costs are the recomputed costs of the parent chain.
+    const double edge = p.objective.motion_cost(t.pos[par], t.pos[v]).value;
+    EXPECT_NEAR(t.edge_cost[v], edge, 1e-12 * (1 + edge));
+    EXPECT_NEAR(t.cost[v], t.cost[par] + edge, 1e-9 * (1 + t.cost[v]));
+    EXPECT_TRUE(p.segment_valid(t.pos[par], t.pos[v])) << "edge " << par << " -> " << v;
+    // No cycles: the root is reached within size() steps.
+    std::uint32_t u = v, steps = 0;
+    while (u != 0 && steps <= t.size()) {
+      u = t.parent[u];
+      ++steps;
+    }
+    EXPECT_EQ(u, 0u);
+  }
+  // Children lists agree with the parent array.
+  std::size_t children = 0;
+  for (std::uint32_t v = 0; v < t.size(); ++v)
+    for (auto c = t.first_child[v]; c != kNoVertex; c = t.next_sibling[c]) {
+      EXPECT_EQ(t.parent[c], v);
+      ++children;
+    }
+  EXPECT_EQ(children, t.size() - 1);
+  EXPECT_GT(in_t, 0u);
+}
+
+class TreeInvariants : public ::testing::TestWithParam<std::tuple<PlannerKind, CostType>> {};
+
+TEST_P(TreeInvariants, HoldAfterThousandsOfIterations) {
+  const auto [kind, type] = GetParam();
+  const auto s = bumpy_with_obstacles(type);
+  auto run = [&](const auto& problem) {
+    Planner planner(problem, kind, iterations(3000));
+    const PlanResult r = planner.solve();
+    check_tree_invariants(problem, planner.tree());
+    EXPECT_EQ(r.stats.iterations, 3000u);
+    EXPECT_EQ(r.stats.vertices_te, planner.tree().size());
+    if (kind == PlannerKind::CarrtW || kind == PlannerKind::CarrtM) {
+      EXPECT_GT(r.stats.ce_extensions, 0u);
+    } else {
+      EXPECT_EQ(r.stats.vertices_t, r.stats.vertices_te);
+    }
+    ASSERT_TRUE(r.solved);
+    const PathCheck c = check_path(s, r.path);
+    EXPECT_TRUE(c.valid) << c.problem;
+    EXPECT_NEAR(c.cost, r.cost, 1e-9 * r.cost);
+    EXPECT_NEAR(test::ref_path_cost(s, r.path), r.cost, 0.01 * r.cost);
+    for (std::size_t i = 1; i < r.trace.size(); ++i)
+      EXPECT_LT(r.trace[i].cost, r.trace[i - 1].cost);
+    EXPECT_DOUBLE_EQ(r.trace.back().cost, r.cost);
+  };
+  if (type == CostType::Integral)
+    run(make_integral_problem(s));
+  else
+    run(make_work_problem(s));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllPlanners, TreeInvariants,
+    ::testing::Combine(::testing::Values(PlannerKind::Rrt, PlannerKind::RrtStar,
+                                         PlannerKind::CarrtW, PlannerKind::CarrtM),
+                       ::testing::Values(CostType::Integral, CostType::MechanicalWork)),
+    [](const auto& param_info) {
+      std::string n(planner_name(std::get<0>(param_info.param)));
+      for (auto& ch : n)
+        if (ch == '-') ch = '_';
+      return n + (std::get<1>(param_info.param) == CostType::Integral ? "_integral" : "_work");
+    });
+
+TEST(TreeInvariants, CarrtKeepsExtraBranchesInTe) {
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  const auto problem = make_integral_problem(s);
+  Planner planner(problem, PlannerKind::CarrtW, iterations(200));
+  const auto r = planner.solve();
+  EXPECT_LT(r.stats.vertices_t, r.stats.vertices_te);
+}
+
+// A high-cost ridge across the straight line from (-5, 0) to (5, 0) that can be
+// walked around at |y| > 1.5.
+PlaneScenario ridge() {
+  auto map = test::grid_from(121, 121, -15, 15, [](double x, double y) {
+    const double across = 5.0 * std::exp(-x * x / 0.3);
+    const double extent = 1.0 / (1.0 + std::exp(4.0 * (std::abs(y) - 1.5)));
+    return 0.1 + across * extent;
+  });
+  return test::plane_scenario(std::move(map), {-5, 0}, {5, 0}, 0.5);
+}
+
+class CeExtend : public ::testing::TestWithParam<PlannerKind> {};
+
+TEST_P(CeExtend, FindsAPathCheaperThanTheStraightLineOverARidge) {
+  const auto s = ridge();
+  const auto problem = make_integral_problem(s);
+  for (std::uint64_t seed : {1, 2, 3}) {
+    Planner planner(problem, GetParam(), iterations(1, seed));
+    const Point2 from{-5, 0}, to{5, 0};
+    const auto ce = planner.ce_extend(from, to);
+    ASSERT_TRUE(ce.ok);
+    const double straight = problem.objective.motion_cost(from, to).value;
+    // The exact cost of the returned path (as straight segments) beats the line.
+    double path_cost = 0;
+    for (std::size_t i = 1; i < ce.path.size(); ++i)
+      path_cost += problem.objective.motion_cost(ce.path[i - 1], ce.path[i]).value;
+    EXPECT_LT(path_cost, 0.7 * straight);
+    EXPECT_LT(ce.cost, 0.7 * straight);
+    ASSERT_EQ(ce.best_by_iteration.size(), 10u);
+    for (std::size_t i = 1; i < ce.best_by_iteration.size(); ++i)
+      EXPECT_LE(ce.best_by_iteration[i], ce.best_by_iteration[i - 1]);
+    EXPECT_LT(std::hypot(ce.path.back()[0] - to[0], ce.path.back()[1] - to[1]), 1.0 + 1e-9);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Primitives, CeExtend,
+                         ::testing::Values(PlannerKind::CarrtW, PlannerKind::CarrtM),
+                         [](const auto& param_info) {
+                           return param_info.param == PlannerKind::CarrtW ? "waypoints" : "motions";
+                         });
+
+class Convergence : public ::testing::TestWithParam<PlannerKind> {};
+
+TEST_P(Convergence, WithinOnePercentOfTheStraightLineOnAConstantMap) {
+  auto s =
+      test::plane_scenario(test::grid_from(31, 31, -15, 15, [](double, double) { return 1.0; }),
+                           {-10, -2}, {10, 3}, 0.5);
+  const double optimum = (1.0 + s.epsilon) * (std::hypot(20.0, 5.0) - 0.5);
+  const auto r = plan(s, GetParam(), iterations(4000, 5));
+  ASSERT_TRUE(r.solved);
+  EXPECT_GE(r.cost, optimum * (1 - 1e-9));
+  EXPECT_LE(r.cost, optimum * 1.01);
+}
+
+INSTANTIATE_TEST_SUITE_P(Planners, Convergence,
+                         ::testing::Values(PlannerKind::RrtStar, PlannerKind::CarrtW,
+                                           PlannerKind::CarrtM),
+                         [](const auto& param_info) {
+                           std::string n(planner_name(param_info.param));
+                           for (auto& ch : n)
+                             if (ch == '-') ch = '_';
+                           return n;
+                         });
+
+TEST(Determinism, SameSeedSameResultAcrossThreadCounts) {
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  auto settings = iterations(800, 9);
+  const auto a = plan(s, PlannerKind::CarrtW, settings);
+  settings.threads = 2;
+  const auto b = plan(s, PlannerKind::CarrtW, settings);
+  EXPECT_EQ(a.path, b.path);
+  EXPECT_EQ(a.cost, b.cost);
+  settings.seed = 10;
+  const auto c = plan(s, PlannerKind::CarrtW, settings);
+  EXPECT_NE(a.path, c.path);
+}
+
+TEST(Settings, InvalidValuesAreErrors) {
+  const auto s = ridge();
+  auto bad = iterations(10);
+  bad.range = 0;
+  EXPECT_THROW(plan(s, PlannerKind::RrtStar, bad), InputError);
+  bad = iterations(10);
+  bad.ce_elite = 0.5;  // > eta_a
+  EXPECT_THROW(plan(s, PlannerKind::CarrtW, bad), InputError);
+  bad = iterations(10);
+  bad.time_limit_s = 0;
+  EXPECT_THROW(plan(s, PlannerKind::Rrt, bad), InputError);
+  EXPECT_THROW(parse_planner_kind("rrt-star"), InputError);
+  EXPECT_EQ(parse_planner_kind("carrt-m"), PlannerKind::CarrtM);
+}
+
+TEST(Solve, UnreachableGoalIsUnsolvedNotAnError) {
+  auto s = ridge();
+  s.obstacles.boxes.push_back({{3, -2}, {7, -1.5}});
+  s.obstacles.boxes.push_back({{3, 1.5}, {7, 2}});
+  s.obstacles.boxes.push_back({{3, -2}, {3.5, 2}});
+  s.obstacles.boxes.push_back({{6.5, -2}, {7, 2}});
+  const auto r = plan(s, PlannerKind::CarrtW, iterations(500));
+  EXPECT_FALSE(r.solved);
+  EXPECT_TRUE(r.path.empty());
+  EXPECT_EQ(r.stats.iterations, 500u);
+}
+
+}  // namespace
+}  // namespace carrt

@@ -1,0 +1,88 @@
+#pragma once
+// Helpers shared by the tests: in-memory scenarios and an independent,
+// deliberately simple recomputation of path costs (fine fixed steps, no
+// per-cell logic) to hold the planners' exact costs against.
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "carrt/engine/scenario.hpp"
+
+namespace carrt::test {
+
+template <class F>
+kernels::Grid2 grid_from(std::size_t rows, std::size_t cols, double lo, double hi, F&& f) {
+  kernels::Grid2 g;
+  g.rows = rows;
+  g.cols = cols;
+  g.xmin = g.ymin = lo;
+  g.xmax = g.ymax = hi;
+  g.values.resize(rows * cols);
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::size_t j = 0; j < cols; ++j)
+      g.values[i * cols + j] = f(lo + static_cast<double>(j) * g.hx(), lo + static_cast<double>(i) * g.hy());
+  return g;
+}
+
+/// A 2-D integral-cost scenario over [lo, hi]^2 with the given map.
+inline PlaneScenario plane_scenario(kernels::Grid2 map, std::array<double, 2> start,
+                                    std::array<double, 2> goal, double goal_radius = 0.5,
+                                    CostType type = CostType::Integral, double epsilon = 0.01) {
+  PlaneScenario s;
+  s.name = "test";
+  s.lo[0] = map.xmin;
+  s.lo[1] = map.ymin;
+  s.hi[0] = map.xmax;
+  s.hi[1] = map.ymax;
+  s.start = start;
+  s.goal_center = goal;
+  s.goal_radius = goal_radius;
+  s.cost_type = type;
+  s.epsilon = epsilon;
+  s.work.epsilon = epsilon;
+  s.map = std::make_shared<const kernels::Grid2>(std::move(map));
+  return s;
+}
+
+/// Bilinear interpolation written out independently of Grid2::sample.
+inline double ref_sample(const kernels::Grid2& g, double x, double y) {
+  const double u = std::fmin(std::fmax((x - g.xmin) / (g.xmax - g.xmin), 0.0), 1.0) * static_cast<double>(g.cols - 1);
+  const double v = std::fmin(std::fmax((y - g.ymin) / (g.ymax - g.ymin), 0.0), 1.0) * static_cast<double>(g.rows - 1);
+  const auto j0 = static_cast<std::size_t>(std::fmin(std::floor(u), static_cast<double>(g.cols - 2)));
+  const auto i0 = static_cast<std::size_t>(std::fmin(std::floor(v), static_cast<double>(g.rows - 2)));
+  const double a = u - static_cast<double>(j0), b = v - static_cast<double>(i0);
+  return (1 - a) * (1 - b) * g.at(i0, j0) + a * (1 - b) * g.at(i0, j0 + 1) +
+         (1 - a) * b * g.at(i0 + 1, j0) + a * b * g.at(i0 + 1, j0 + 1);
+}
+
+/// Independent cost of a polyline: midpoint rule at `step` for the integral
+/// cost; steps of at most `step` for mechanical work.
+inline double ref_path_cost(const PlaneScenario& s, const std::vector<std::vector<double>>& path,
+                            double step = 1e-3) {
+  double total = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const double x0 = path[i - 1][0], y0 = path[i - 1][1], x1 = path[i][0], y1 = path[i][1];
+    const double len = std::hypot(x1 - x0, y1 - y0);
+    const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(len / step)));
+    const double ds = len / static_cast<double>(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double ta = static_cast<double>(k) / static_cast<double>(n);
+      const double tb = static_cast<double>(k + 1) / static_cast<double>(n);
+      if (s.cost_type == CostType::Integral) {
+        const double tm = 0.5 * (ta + tb);
+        total += (ref_sample(*s.map, x0 + tm * (x1 - x0), y0 + tm * (y1 - y0)) + s.epsilon) * ds;
+      } else {
+        const auto& w = s.work;
+        const double dh = ref_sample(*s.map, x0 + tb * (x1 - x0), y0 + tb * (y1 - y0)) -
+                          ref_sample(*s.map, x0 + ta * (x1 - x0), y0 + ta * (y1 - y0));
+        const double g = 9.81;
+        const double de = w.mass * g * dh + w.mu * w.mass * g * ds +
+                          0.5 * w.rho * w.area * w.cd * w.speed * w.speed * std::sqrt(ds * ds + dh * dh);
+        total += std::fmax(0.0, de) + s.epsilon * ds;
+      }
+    }
+  }
+  return total;
+}
+
+}  // namespace carrt::test
