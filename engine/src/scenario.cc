@@ -32,6 +32,17 @@ const json& require(const json& obj, const std::string& prefix, const char* key)
   return *it;
 }
 
+// Unknown keys are errors: a misspelt optional field would otherwise silently
+// fall back to its default.
+void check_keys(const json& obj, const std::string& prefix, std::initializer_list<const char*> allowed) {
+  if (!obj.is_object()) return;
+  for (const auto& item : obj.items()) {
+    bool ok = false;
+    for (const char* a : allowed) ok = ok || item.key() == a;
+    if (!ok) fail_field(join(prefix, item.key()), "unknown field");
+  }
+}
+
 double number(const json& v, const std::string& path) {
   if (!v.is_number()) fail_field(path, "must be a number");
   const double d = v.get<double>();
@@ -81,6 +92,7 @@ std::shared_ptr<const kernels::Grid2> load_map(const json& cost, const std::stri
   const json& m = require(cost, prefix, "map");
   const std::string mp = join(prefix, "map");
   if (!m.is_object()) fail_field(mp, "must be an object");
+  check_keys(m, mp, {"file", "bounds", "type", "seed", "length_scale", "resolution", "range"});
   double b[2][2] = {{space[0][0], space[0][1]}, {space[1][0], space[1][1]}};
   if (m.contains("bounds")) bounds2(m.at("bounds"), join(mp, "bounds"), b);
   std::string type = "file";
@@ -262,10 +274,12 @@ void PlaneScenario::validate() const {
 PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& base_dir) {
   PlaneScenario s;
   if (!j.is_object()) fail_field("(top level)", "must be a JSON object");
+  check_keys(j, "", {"name", "description", "generator", "space", "start", "goal", "obstacles", "robot", "cost"});
   if (j.contains("name")) s.name = string_field(j, "", "name");
 
   const json& space = require(j, "", "space");
   const std::string stype = string_field(space, "space", "type");
+  check_keys(space, "space", {"type", "bounds"});
   if (stype != "plane") fail_field("space.type", "unknown space type '" + stype + "' (expected \"plane\")");
   double b[2][2];
   bounds2(require(space, "space", "bounds"), "space.bounds", b);
@@ -277,6 +291,7 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
   s.start = vec2(require(j, "", "start"), "start");
   const json& goal = require(j, "", "goal");
   s.goal_center = vec2(require(goal, "goal", "center"), "goal.center");
+  check_keys(goal, "goal", {"center", "radius"});
   s.goal_radius = number_field(goal, "goal", "radius");
   if (!(s.goal_radius > 0)) fail_field("goal.radius", "must be > 0");
 
@@ -287,11 +302,13 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
       const std::string p = "obstacles[" + std::to_string(i) + "]";
       const std::string t = string_field(obs[i], p, "type");
       if (t == "box") {
+        check_keys(obs[i], p, {"type", "min", "max"});
         const auto mn = vec2(require(obs[i], p, "min"), p + ".min");
         const auto mx = vec2(require(obs[i], p, "max"), p + ".max");
         if (!(mn[0] < mx[0] && mn[1] < mx[1])) fail_field(p, "box min must be < max");
         s.obstacles.boxes.push_back({{mn[0], mn[1]}, {mx[0], mx[1]}});
       } else if (t == "circle") {
+        check_keys(obs[i], p, {"type", "center", "radius"});
         const auto c = vec2(require(obs[i], p, "center"), p + ".center");
         const double r = number_field(obs[i], p, "radius");
         if (!(r > 0)) fail_field(p + ".radius", "must be > 0");
@@ -306,6 +323,7 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
     const json& r = j.at("robot");
     const std::string rt = string_field(r, "robot", "type");
     if (rt != "unicycle") fail_field("robot.type", "unknown robot type '" + rt + "' (expected \"unicycle\")");
+    check_keys(r, "robot", {"type", "speed", "dt"});
     s.robot.speed = positive_or(r, "robot", "speed", 2.0);
     s.robot.dt = positive_or(r, "robot", "dt", 0.01);
   }
@@ -315,9 +333,11 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
   s.epsilon = number_or(cost, "cost", "epsilon", 0.01);
   if (!(s.epsilon >= 0)) fail_field("cost.epsilon", "must be >= 0");
   if (ct == "integral") {
+    check_keys(cost, "cost", {"type", "epsilon", "map"});
     s.cost_type = CostType::Integral;
     s.map = load_map(cost, "cost", base_dir, b, true);
   } else if (ct == "mechanical_work") {
+    check_keys(cost, "cost", {"type", "epsilon", "mass", "mu", "rho", "area", "cd", "speed", "map"});
     s.cost_type = CostType::MechanicalWork;
     s.work.epsilon = s.epsilon;
     s.work.mass = positive_or(cost, "cost", "mass", 9.0);

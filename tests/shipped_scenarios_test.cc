@@ -1,0 +1,162 @@
+// Every shipped scenario (scenarios/*.json) with every planner: the planner
+// must solve it within a fixed iteration budget, the path must be valid, the
+// reported cost must be the exact cost of the path (carrt::check_path) and agree
+// with an independent fine-step recomputation (test::ref_path_cost), and the
+// same seed must reproduce the same path and cost.
+//
+// Iteration limits (never the clock) end every solve, so the outcome does not
+// depend on the machine's speed.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "carrt/engine/api.hpp"
+#include "test_support.hpp"
+
+namespace carrt {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::uint64_t kSeed = 7;
+// Small enough that the whole binary stays well under a minute on two cores in a
+// Release build, large enough that every planner solves every shipped scenario.
+constexpr std::uint64_t kIterations = 1500;
+constexpr double kTimeLimitS = 1000.0;  // never reached: the iteration limit ends the solve
+
+struct ShippedCase {
+  fs::path scenario_file;
+  std::string planner;
+};
+
+// Readable parameter values in gtest output and in the CTest names that
+// gtest_discover_tests derives from them.
+void PrintTo(const ShippedCase& c, std::ostream* os) {
+  *os << c.scenario_file.filename().string() << " " << c.planner;
+}
+
+std::vector<fs::path> shipped_scenario_files() {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(CARRT_SCENARIO_DIR))
+    if (entry.is_regular_file() && entry.path().extension() == ".json") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::vector<ShippedCase> all_cases(const std::vector<std::string>& planners) {
+  std::vector<ShippedCase> cases;
+  for (const auto& file : shipped_scenario_files())
+    for (const auto& planner : planners) cases.push_back({file, planner});
+  return cases;
+}
+
+// "p1o-s2.json" + "carrt-w" -> "p1o_s2_carrt_w" (test names allow [A-Za-z0-9_] only).
+std::string case_name(const testing::TestParamInfo<ShippedCase>& info) {
+  std::string name = info.param.scenario_file.stem().string() + "_" + info.param.planner;
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return name;
+}
+
+// Scenarios are loaded once per process (the grids are 301 x 301 CSV files).
+const PlaneScenario& scenario_at(const fs::path& file) {
+  static std::map<fs::path, PlaneScenario> cache;
+  auto it = cache.find(file);
+  if (it == cache.end()) it = cache.emplace(file, load_scenario(file)).first;
+  return it->second;
+}
+
+PlanResult plan_with(const ShippedCase& c, unsigned threads) {
+  PlannerSettings settings;
+  settings.seed = kSeed;
+  settings.time_limit_s = kTimeLimitS;
+  settings.max_iterations = kIterations;
+  settings.threads = threads;
+  return plan(scenario_at(c.scenario_file), parse_planner_kind(c.planner), settings);
+}
+
+double rel_diff(double a, double b) {
+  return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300});
+}
+
+// The independent cost at the step size of the cost definition: the integral is
+// the limit of fine steps (1 mm is plenty); mechanical work is defined by steps of
+// at most 1 cm (the positive part does not add), so the reference uses 1 cm.
+double reference_cost(const PlaneScenario& s, const std::vector<std::vector<double>>& path) {
+  return test::ref_path_cost(s, path, s.cost_type == CostType::Integral ? 1e-3 : 1e-2);
+}
+
+void expect_valid_solution(const ShippedCase& c, const PlanResult& r) {
+  const PlaneScenario& s = scenario_at(c.scenario_file);
+  ASSERT_TRUE(r.solved) << "no solution after " << r.stats.iterations << " iterations";
+  ASSERT_FALSE(r.path.empty());
+  const PathCheck check = check_path(s, r.path);
+  ASSERT_TRUE(check.valid) << check.problem << " (" << r.path.size() << " points)";
+  EXPECT_LE(rel_diff(r.cost, check.cost), 1e-9)
+      << "reported " << r.cost << ", check_path " << check.cost;
+  const double ref = reference_cost(s, r.path);
+  EXPECT_LE(rel_diff(r.cost, ref), 0.01) << "reported " << r.cost << ", reference " << ref;
+  ASSERT_FALSE(r.trace.empty());
+  EXPECT_EQ(r.trace.back().cost, r.cost);
+  for (std::size_t i = 1; i < r.trace.size(); ++i) {
+    EXPECT_LE(r.trace[i].cost, r.trace[i - 1].cost) << "trace entry " << i;
+    EXPECT_GE(r.trace[i].iterations, r.trace[i - 1].iterations) << "trace entry " << i;
+  }
+}
+
+void expect_same_result(const PlanResult& a, const PlanResult& b) {
+  EXPECT_EQ(a.solved, b.solved);
+  EXPECT_EQ(a.cost, b.cost);  // bit-identical, not merely close
+  EXPECT_EQ(a.path, b.path);
+  EXPECT_EQ(a.stats.iterations, b.stats.iterations);
+  EXPECT_EQ(a.stats.vertices_te, b.stats.vertices_te);
+  ASSERT_EQ(a.trace.size(), b.trace.size());
+  for (std::size_t i = 0; i < a.trace.size(); ++i) {
+    EXPECT_EQ(a.trace[i].iterations, b.trace[i].iterations) << "trace entry " << i;
+    EXPECT_EQ(a.trace[i].cost, b.trace[i].cost) << "trace entry " << i;
+  }
+}
+
+class ShippedScenario : public testing::TestWithParam<ShippedCase> {};
+
+// One thread: valid, exact cost, and the same seed reproduces the solve.
+TEST_P(ShippedScenario, solves_validly_and_reproducibly) {
+  const PlanResult first = plan_with(GetParam(), 1);
+  expect_valid_solution(GetParam(), first);
+  const PlanResult second = plan_with(GetParam(), 1);
+  expect_same_result(first, second);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPlanners, ShippedScenario,
+                         testing::ValuesIn(all_cases({"rrt", "rrtstar", "carrt-w", "carrt-m"})),
+                         case_name);
+
+// Two threads evaluate the CE samples in parallel; the result must still be a
+// function of the seed (and the thread count) alone.
+class ShippedScenarioTwoThreads : public testing::TestWithParam<ShippedCase> {};
+
+TEST_P(ShippedScenarioTwoThreads, solves_validly_and_reproducibly) {
+  const PlanResult first = plan_with(GetParam(), 2);
+  expect_valid_solution(GetParam(), first);
+  const PlanResult second = plan_with(GetParam(), 2);
+  expect_same_result(first, second);
+}
+
+INSTANTIATE_TEST_SUITE_P(CarrtW, ShippedScenarioTwoThreads, testing::ValuesIn(all_cases({"carrt-w"})),
+                         case_name);
+
+// Guards against a silently empty parameter list (a wrong CARRT_SCENARIO_DIR).
+TEST(ShippedScenarios, directory_holds_scenarios) {
+  EXPECT_FALSE(shipped_scenario_files().empty()) << "no *.json in " << CARRT_SCENARIO_DIR;
+}
+
+}  // namespace
+}  // namespace carrt
