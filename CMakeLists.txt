@@ -29,9 +29,12 @@ add_library(carrt_warnings INTERFACE)
 target_compile_options(carrt_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                                 -Wno-sign-conversion)
 
+# -march=native goes on the kernels target as a PUBLIC option, so every target that
+# includes the SIMD kernel headers (engine, tools, tests, benchmarks) sees the same
+# batch width; mixing widths across translation units would break the ODR.
 function(carrt_arch_flags target)
   if(CARRT_NATIVE)
-    target_compile_options(${target} PRIVATE -march=native)
+    target_compile_options(${target} PUBLIC -march=native)
   endif()
 endfunction()
 

@@ -10,4 +10,3 @@ target_link_libraries(carrt_engine PUBLIC carrt::spatial carrt::kernels nlohmann
                                           TBB::tbb PRIVATE carrt_warnings)
 target_compile_definitions(carrt_engine PRIVATE CARRT_VERSION="${PROJECT_VERSION}")
 set_target_properties(carrt_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
-carrt_arch_flags(carrt_engine)

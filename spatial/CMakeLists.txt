@@ -6,4 +6,3 @@ target_include_directories(carrt_spatial PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(carrt_spatial PUBLIC carrt::kernels nanoflann::nanoflann PRIVATE carrt_warnings)
 set_target_properties(carrt_spatial PROPERTIES POSITION_INDEPENDENT_CODE ON)
-carrt_arch_flags(carrt_spatial)

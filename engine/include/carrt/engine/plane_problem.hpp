@@ -1,12 +1,17 @@
 #pragma once
 // The 2-D problems P1 (integral cost over a costmap) and P2 (mechanical work
 // over a height map): state space, validity, goal and the cost objectives.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "carrt/engine/cost.hpp"
 #include "carrt/engine/scenario.hpp"
+#include "carrt/kernels/planar_feasibility.hpp"
+#include "carrt/kernels/polyline_batch.hpp"
+#include "carrt/kernels/rollout_batch.hpp"
 #include "carrt/kernels/segment_cost.hpp"
 
 namespace carrt {
@@ -28,10 +33,25 @@ struct IntegralObjective : AdditiveCost {
   Cost heuristic(const Point2& a, const Point2& b) const {
     return {(min_cost + epsilon) * std::hypot(b[0] - a[0], b[1] - a[1])};
   }
+  /// Exact costs of the segments from[i] -> to, several per SIMD batch.
+  void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to, double* out) const {
+    std::vector<double> ax(n), ay(n), bx(n, to[0]), by(n, to[1]);
+    for (std::size_t i = 0; i < n; ++i) {
+      ax[i] = (*from[i])[0];
+      ay[i] = (*from[i])[1];
+    }
+    kernels::line_integral_exact_batch(*map, ax.data(), ay.data(), bx.data(), by.data(), n, out);
+    for (std::size_t i = 0; i < n; ++i) out[i] += epsilon * std::hypot(to[0] - ax[i], to[1] - ay[i]);
+  }
   /// Cost of one rollout step (trapezoid rule), used only to rank CE samples.
   double step_cost(double x0, double y0, double x1, double y1) const {
     const double ds = std::hypot(x1 - x0, y1 - y0);
     return (0.5 * (map->sample(x0, y0) + map->sample(x1, y1)) + epsilon) * ds;
+  }
+  kernels::IntegralStepCost rollout_model() const { return {map.get(), epsilon}; }
+  /// CE waypoint ranking: midpoint rule with steps of at most one grid cell.
+  kernels::IntegralPolylineCost polyline_model() const {
+    return {map.get(), epsilon, std::min(map->hx(), map->hy())};
   }
 };
 
@@ -48,10 +68,15 @@ struct MechanicalWorkObjective : AdditiveCost {
   Cost heuristic(const Point2& a, const Point2& b) const {
     return {params.epsilon * std::hypot(b[0] - a[0], b[1] - a[1])};
   }
+  void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to, double* out) const {
+    for (std::size_t i = 0; i < n; ++i) out[i] = motion_cost(*from[i], to).value;
+  }
   double step_cost(double x0, double y0, double x1, double y1) const {
     return kernels::mechanical_work_step(params, std::hypot(x1 - x0, y1 - y0),
                                          height->sample(x1, y1) - height->sample(x0, y0));
   }
+  kernels::WorkStepCost rollout_model() const { return {height.get(), params}; }
+  kernels::WorkPolylineCost polyline_model() const { return {height.get(), params, params.max_step}; }
 };
 
 /// A planar problem with objective O. Threading: immutable, safe to share.
@@ -70,6 +95,7 @@ struct PlaneProblem {
   spatial::Obstacles2 obstacles;
   kernels::UnicycleParams robot;
   O objective;
+  kernels::PlanarFeasibility feasibility;  // the same validity as valid(), as flat arrays
 
   bool in_bounds(const State& p) const {
     return p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1];
@@ -104,8 +130,24 @@ using WorkProblem = PlaneProblem<MechanicalWorkObjective>;
 
 template <class O>
 PlaneProblem<O> make_plane_problem(const PlaneScenario& s, O objective) {
-  PlaneProblem<O> p{{s.lo[0], s.lo[1]}, {s.hi[0], s.hi[1]}, s.start, s.goal_center,
-                    s.goal_radius,      s.obstacles,         s.robot, std::move(objective)};
+  PlaneProblem<O> p{{s.lo[0], s.lo[1]}, {s.hi[0], s.hi[1]}, s.start,  s.goal_center,
+                    s.goal_radius,      s.obstacles,         s.robot, std::move(objective), {}};
+  auto& f = p.feasibility;
+  for (int k = 0; k < 2; ++k) {
+    f.lo[k] = s.lo[k];
+    f.hi[k] = s.hi[k];
+  }
+  for (const auto& b : s.obstacles.boxes) {
+    f.box_x0.push_back(b.min[0]);
+    f.box_x1.push_back(b.max[0]);
+    f.box_y0.push_back(b.min[1]);
+    f.box_y1.push_back(b.max[1]);
+  }
+  for (const auto& c : s.obstacles.circles) {
+    f.disc_x.push_back(c.center[0]);
+    f.disc_y.push_back(c.center[1]);
+    f.disc_r2.push_back(c.radius * c.radius);
+  }
   return p;
 }
 

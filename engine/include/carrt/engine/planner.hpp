@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <concepts>
@@ -19,6 +20,9 @@
 #include "carrt/engine/settings.hpp"
 #include "carrt/engine/tree.hpp"
 #include "carrt/kernels/cross_entropy.hpp"
+#include "carrt/kernels/polyline_batch.hpp"
+#include "carrt/kernels/rollout_batch.hpp"
+#include "carrt/kernels/simd.hpp"
 #include "carrt/kernels/rng.hpp"
 #include "carrt/kernels/unicycle.hpp"
 #include "carrt/spatial/kd_index.hpp"
@@ -258,16 +262,24 @@ class Planner {
   /// collisions lazily, cheapest first, gives the same parent as checking all).
   void choose_parent(std::uint32_t nearest, const State& x_new) {
     cand_.clear();
-    auto consider = [&](std::uint32_t u) {
-      const double e = edge_cost(tree_.pos[u], x_new);
-      cand_.push_back({u, e, tree_.cost[u] + e, -1});
-    };
-    consider(nearest);
+    from_.clear();
+    from_.push_back(nearest);
     if (kind_ != PlannerKind::Rrt) {
       index_te_.radius(x_new.data(), near_radius(), near_);
       for (const auto u : near_)
-        if (u != nearest) consider(u);
+        if (u != nearest) from_.push_back(u);
     }
+    // All edge costs of this step in one call, so the objective can batch them.
+    edges_.resize(from_.size());
+    if constexpr (requires { problem_.objective.motion_costs_to(nullptr, std::size_t{}, x_new, nullptr); }) {
+      from_pos_.resize(from_.size());
+      for (std::size_t i = 0; i < from_.size(); ++i) from_pos_[i] = &tree_.pos[from_[i]];
+      problem_.objective.motion_costs_to(from_pos_.data(), from_.size(), x_new, edges_.data());
+    } else {
+      for (std::size_t i = 0; i < from_.size(); ++i) edges_[i] = edge_cost(tree_.pos[from_[i]], x_new);
+    }
+    for (std::size_t i = 0; i < from_.size(); ++i)
+      cand_.push_back({from_[i], edges_[i], tree_.cost[from_[i]] + edges_[i], -1});
     order_.resize(cand_.size());
     for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
     std::stable_sort(order_.begin(), order_.end(),
@@ -342,22 +354,12 @@ class Planner {
       g.mean.push_back(mu);
       g.cov.push_back(Eigen::MatrixXd::Identity(D, D) * sigma0 * sigma0);
     }
-    auto polyline_cost = [&](const double* w) {
-      State prev = from;
-      double total = 0;
-      for (std::size_t j = 0; j <= m; ++j) {
-        State p = to;
-        if (j < m) std::copy(w + j * k, w + (j + 1) * k, p.begin());
-        if (!problem_.segment_valid(prev, p)) return kInf;
-        total += edge_cost(prev, p);
-        prev = p;
-      }
-      return total;
-    };
+    auto rank = [&](const double* w, std::size_t count, double* out) { rank_waypoints(from, to, w, count, out); };
     std::vector<double> best(P);
     for (std::size_t j = 0; j < m; ++j)
       for (std::size_t a = 0; a < k; ++a) best[j * k + a] = g.mean[j][static_cast<Eigen::Index>(a)];
-    double best_cost = polyline_cost(best.data());  // the straight line
+    double best_cost;
+    rank(best.data(), 1, &best_cost);  // the straight line
     std::vector<double> buf(N * P), costs(N);
     CeOutcome out;
     for (unsigned it = 0; it < s_.ce_iterations && !out_of_time(); ++it) {
@@ -369,7 +371,7 @@ class Planner {
           for (std::size_t a = 0; a < k; ++a)
             w[j * k + a] = std::clamp(w[j * k + a], problem_.lo[a], problem_.hi[a]);
       }
-      evaluate_parallel(N, [&](std::size_t i) { costs[i] = polyline_cost(&buf[i * P]); });
+      evaluate_blocks(N, [&](std::size_t begin, std::size_t count) { rank(&buf[begin * P], count, &costs[begin]); });
       const auto elite = kernels::select_smallest(costs, elite_count());
       refit(elite, elite.empty() ? kInf : costs[elite.back()], buf, P, best, best_cost, g);
       if (!elite.empty() && costs[elite[0]] < best_cost) {
@@ -391,6 +393,49 @@ class Planner {
     return out;
   }
 
+  /// Ranking costs of `count` waypoint samples w[i * m * D ...] as polylines
+  /// from -> w_1 .. w_m -> to: +inf when a segment is invalid, otherwise the
+  /// objective's batched polyline cost (2-D maps) or the exact edge costs.
+  void rank_waypoints(const State& from, const State& to, const double* w, std::size_t count,
+                      double* out) const {
+    const std::size_t m = s_.ce_primitives, n = m + 2, P = m * D;
+    std::vector<double> pts(count * n * D);
+    std::vector<bool> ok(count, true);
+    for (std::size_t i = 0; i < count; ++i) {
+      double* q = &pts[i * n * D];
+      std::copy(from.begin(), from.end(), q);
+      std::copy(w + i * P, w + (i + 1) * P, q + D);
+      std::copy(to.begin(), to.end(), q + (n - 1) * D);
+      for (std::size_t j = 1; j < n && ok[i]; ++j) {
+        State a, b;
+        std::copy(q + (j - 1) * D, q + j * D, a.begin());
+        std::copy(q + j * D, q + (j + 1) * D, b.begin());
+        ok[i] = problem_.segment_valid(a, b);
+      }
+    }
+    if constexpr (requires { problem_.objective.polyline_model(); } && D == 2) {
+      for (std::size_t begin = 0; begin < count; begin += kernels::simd::kLanes) {
+        const std::size_t c = std::min(kernels::simd::kLanes, count - begin);
+        std::array<const double*, kernels::simd::kLanes> ptr{};
+        for (std::size_t l = 0; l < c; ++l) ptr[l] = &pts[(begin + l) * n * D];
+        kernels::polyline_costs_batch(problem_.objective.polyline_model(), ptr.data(), c, n, out + begin);
+      }
+    } else {
+      for (std::size_t i = 0; i < count; ++i) {
+        double total = 0;
+        for (std::size_t j = 1; j < n; ++j) {
+          State a, b;
+          std::copy(&pts[(i * n + j - 1) * D], &pts[(i * n + j) * D], a.begin());
+          std::copy(&pts[(i * n + j) * D], &pts[(i * n + j + 1) * D], b.begin());
+          total += edge_cost(a, b);
+        }
+        out[i] = total;
+      }
+    }
+    for (std::size_t i = 0; i < count; ++i)
+      if (!ok[i]) out[i] = kInf;
+  }
+
   std::size_t elite_count() const {
     return std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(s_.ce_elite * s_.ce_samples)));
   }
@@ -410,11 +455,16 @@ class Planner {
     kernels::refit_gaussians(ptrs, s_.ce_min_sigma * s_.ce_min_sigma, g);
   }
 
+  /// Calls f(begin, count) for blocks of one SIMD batch of samples, in parallel
+  /// on the planner's arena. Blocks are fixed by index, so results do not depend
+  /// on the number of threads.
   template <class F>
-  void evaluate_parallel(std::size_t n, F&& f) {
+  void evaluate_blocks(std::size_t n, F&& f) {
+    constexpr std::size_t W = kernels::simd::kLanes;
+    const std::size_t blocks = (n + W - 1) / W;
     arena_.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b) f(b * W, std::min(W, n - b * W));
       });
     });
   }
@@ -474,7 +524,19 @@ class Planner {
             w[2 + 2 * j] = std::clamp(w[2 + 2 * j], 0.0, up.t_max);
           }
         }
-        evaluate_parallel(N, [&](std::size_t i) { costs[i] = roll(&buf[i * P], &ends[i], nullptr); });
+        evaluate_blocks(N, [&](std::size_t begin, std::size_t count) {
+          constexpr std::size_t W = kernels::simd::kLanes;
+          std::array<double, W> theta{}, ex{}, ey{};
+          std::array<const double*, W> prim{};
+          for (std::size_t l = 0; l < count; ++l) {
+            theta[l] = theta0 + buf[(begin + l) * P];
+            prim[l] = &buf[(begin + l) * P + 1];
+          }
+          kernels::rollout_unicycle_batch(up, from[0], from[1], theta.data(), prim.data(), count, m,
+                                          problem_.feasibility, obj.rollout_model(), &costs[begin],
+                                          ex.data(), ey.data());
+          for (std::size_t l = 0; l < count; ++l) ends[begin + l] = std::hypot(ex[l] - to[0], ey[l] - to[1]);
+        });
         // Layer 1: at most eta_a N_t feasible samples, those ending within
         // arrive_tol of x_rand; while fewer than two arrive, the closest ones.
         std::vector<double> end_score(N);
@@ -546,6 +608,9 @@ class Planner {
   std::vector<Candidate> cand_;
   std::vector<std::size_t> order_;
   std::vector<std::uint32_t> near_;
+  std::vector<std::uint32_t> from_;
+  std::vector<const State*> from_pos_;
+  std::vector<double> edges_;
 };
 
 }  // namespace carrt

@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "carrt/kernels/simd.hpp"
+
 namespace carrt::kernels {
 
 /// Regular grid over [xmin,xmax]x[ymin,ymax]; value(i,j) sits at
@@ -24,19 +26,32 @@ struct Grid2 {
   double max_value() const { return *std::max_element(values.begin(), values.end()); }
 
   /// Bilinear value at (x, y), clamped to the grid. O(1).
-  double sample(double x, double y) const {
-    const double gx = std::clamp((x - xmin) / hx(), 0.0, static_cast<double>(cols - 1));
-    const double gy = std::clamp((y - ymin) / hy(), 0.0, static_cast<double>(rows - 1));
-    std::size_t j = std::min(static_cast<std::size_t>(gx), cols - 2);
-    std::size_t i = std::min(static_cast<std::size_t>(gy), rows - 2);
-    const double fx = gx - static_cast<double>(j);
-    const double fy = gy - static_cast<double>(i);
-    const double* r0 = &values[i * cols + j];
-    const double* r1 = r0 + cols;
-    const double a = r0[0] + fx * (r0[1] - r0[0]);
-    const double b = r1[0] + fx * (r1[1] - r1[0]);
-    return a + fy * (b - a);
-  }
+  double sample(double x, double y) const;
 };
+
+/// Bilinear, edge-clamped value of `g` at (x, y) for T = double or simd::Batch
+/// (one point per lane, values fetched with gathers). Both forms run the same
+/// arithmetic, so they agree to the last bit where the compiler keeps the order.
+template <class T>
+T bilinear(const Grid2& g, T x, T y) {
+  using namespace simd;
+  const double inv_hx = static_cast<double>(g.cols - 1) / (g.xmax - g.xmin);
+  const double inv_hy = static_cast<double>(g.rows - 1) / (g.ymax - g.ymin);
+  const T gx = vmin(vmax((x - g.xmin) * inv_hx, T(0.0)), T(static_cast<double>(g.cols - 1)));
+  const T gy = vmin(vmax((y - g.ymin) * inv_hy, T(0.0)), T(static_cast<double>(g.rows - 1)));
+  const T fj = vmin(vfloor(gx), T(static_cast<double>(g.cols - 2)));
+  const T fi = vmin(vfloor(gy), T(static_cast<double>(g.rows - 2)));
+  const T fx = gx - fj, fy = gy - fi;
+  const auto cols = static_cast<std::int64_t>(g.cols);
+  const auto idx = to_index(fi) * cols + to_index(fj);
+  const double* v = g.values.data();
+  const T v00 = gather(v, idx), v01 = gather(v, idx + 1);
+  const T v10 = gather(v, idx + cols), v11 = gather(v, idx + cols + 1);
+  const T a = v00 + fx * (v01 - v00);
+  const T b = v10 + fx * (v11 - v10);
+  return a + fy * (b - a);
+}
+
+inline double Grid2::sample(double x, double y) const { return bilinear(*this, x, y); }
 
 }  // namespace carrt::kernels

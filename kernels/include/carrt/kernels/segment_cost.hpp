@@ -14,6 +14,12 @@ namespace carrt::kernels {
 /// arc length, so Simpson's rule is exact there. O(number of cells crossed).
 double line_integral_exact(const Grid2& map, const double a[2], const double b[2]);
 
+/// line_integral_exact for many segments at once, one segment per SIMD lane
+/// (lanes walk their own cells; a lane that is done is masked until the batch
+/// is done). out[i] = line_integral_exact(map, a_i, b_i) up to rounding.
+void line_integral_exact_batch(const Grid2& map, const double* ax, const double* ay, const double* bx,
+                               const double* by, std::size_t n, double* out);
+
 /// Reference line integral by the composite midpoint rule with n equal steps
 /// (used by tests and benchmarks, not by the planners).
 double line_integral_midpoint(const Grid2& map, const double a[2], const double b[2],

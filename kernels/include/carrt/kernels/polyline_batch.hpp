@@ -1,0 +1,112 @@
+#pragma once
+// Ranking costs of CE waypoint polylines, one polyline per SIMD lane. Each
+// segment of lane l is walked in K_l = ceil(len_l / max_step) equal steps (lanes
+// with fewer steps are masked), so a lane's cost depends on its own polyline
+// only and the batch equals the scalar instantiation. These costs only rank CE
+// samples; the tree's edge costs come from the exact segment kernels.
+#include <array>
+#include <cmath>
+#include <cstddef>
+
+#include "carrt/kernels/grid.hpp"
+#include "carrt/kernels/segment_cost.hpp"
+#include "carrt/kernels/simd.hpp"
+
+namespace carrt::kernels {
+
+/// Integral cost by the midpoint rule with steps of at most max_step (one grid
+/// cell by default: the error is second order on smooth maps).
+struct IntegralPolylineCost {
+  const Grid2* map;
+  double epsilon;
+  double max_step;
+  template <class T, class M>
+  T segment(T ax, T ay, T bx, T by, T len, T steps, double max_k, M active) const {
+    using namespace simd;
+    T sum(0.0);
+    const T dx = bx - ax, dy = by - ay;
+    for (double k = 0; k < max_k; k += 1.0) {
+      const auto on = active & (T(k) < steps);
+      const T t = (T(k) + 0.5) / steps;
+      sum = sum + select(on, bilinear(*map, ax + t * dx, ay + t * dy), T(0.0));
+    }
+    return sum * len / steps + len * epsilon;
+  }
+};
+
+/// Mechanical work with steps of at most max_step (default 1 cm).
+struct WorkPolylineCost {
+  const Grid2* height;
+  MechanicalWorkParams params;
+  double max_step;
+  template <class T, class M>
+  T segment(T ax, T ay, T bx, T by, T len, T steps, double max_k, M active) const {
+    using namespace simd;
+    const double mg = params.mass * MechanicalWorkParams::kGravity;
+    const T dx = bx - ax, dy = by - ay, ds = len / steps;
+    T h0 = bilinear(*height, ax, ay), sum(0.0);
+    for (double k = 1; k <= max_k; k += 1.0) {
+      const auto on = active & (T(k) <= steps);
+      const T t = T(k) / steps;
+      const T h1 = bilinear(*height, ax + t * dx, ay + t * dy);
+      const T dh = h1 - h0;
+      const T de = dh * mg + ds * (params.mu * mg) + vsqrt(dh * dh + ds * ds) * params.drag_force();
+      sum = sum + select(on, vmax(de, T(0.0)) + ds * params.epsilon, T(0.0));
+      h0 = h1;
+    }
+    return sum;
+  }
+};
+
+namespace detail {
+inline double steps_for(double len, double max_step) { return std::fmax(1.0, std::ceil(len / max_step - 1e-9)); }
+}  // namespace detail
+
+/// Cost of one polyline pts[0..n) (x, y interleaved) with the given model; the
+/// scalar reference of polyline_costs_batch.
+template <class Model>
+double polyline_cost(const Model& model, const double* pts, std::size_t n) {
+  double total = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    const double ax = pts[2 * i - 2], ay = pts[2 * i - 1], bx = pts[2 * i], by = pts[2 * i + 1];
+    const double len = std::hypot(bx - ax, by - ay);
+    if (len == 0.0) continue;
+    const double k = detail::steps_for(len, model.max_step);
+    total += model.segment(ax, ay, bx, by, len, k, k, true);
+  }
+  return total;
+}
+
+/// Costs of `count` <= simd::kLanes polylines of n points each; lane l's points
+/// are pts[l][0..2n). out[l] receives the cost.
+template <class Model>
+void polyline_costs_batch(const Model& model, const double* const* pts, std::size_t count, std::size_t n,
+                          double* out) {
+  using simd::Batch;
+  using simd::kLanes;
+  alignas(64) std::array<double, kLanes> ax{}, ay{}, bx{}, by{}, len{}, steps{};
+  Batch total(0.0);
+  for (std::size_t i = 1; i < n; ++i) {
+    double max_k = 0;
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const std::size_t src = l < count ? l : 0;
+      ax[l] = pts[src][2 * i - 2];
+      ay[l] = pts[src][2 * i - 1];
+      bx[l] = pts[src][2 * i];
+      by[l] = pts[src][2 * i + 1];
+      len[l] = std::hypot(bx[l] - ax[l], by[l] - ay[l]);
+      steps[l] = detail::steps_for(len[l], model.max_step);
+      if (l < count) max_k = std::fmax(max_k, steps[l]);
+    }
+    const Batch L = simd::load(len.data());
+    const simd::Mask nonzero = L > 0.0;
+    const Batch c = model.segment(simd::load(ax.data()), simd::load(ay.data()), simd::load(bx.data()),
+                                  simd::load(by.data()), L, simd::load(steps.data()), max_k, nonzero);
+    total = total + simd::select(nonzero, c, Batch(0.0));
+  }
+  alignas(64) std::array<double, kLanes> o{};
+  simd::store(total, o.data());
+  for (std::size_t l = 0; l < count; ++l) out[l] = o[l];
+}
+
+}  // namespace carrt::kernels

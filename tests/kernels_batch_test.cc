@@ -1,0 +1,164 @@
+// Every batched kernel against its scalar reference, with fixed seeds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "carrt/kernels/polyline_batch.hpp"
+#include "carrt/kernels/rng.hpp"
+#include "carrt/kernels/rollout_batch.hpp"
+#include "carrt/kernels/segment_cost.hpp"
+#include "test_support.hpp"
+
+namespace carrt::kernels {
+namespace {
+
+Grid2 smooth_map(double scale) {
+  return test::grid_from(61, 61, -15, 15, [scale](double x, double y) {
+    return scale * (0.55 + 0.5 * std::sin(0.4 * x + 0.3) * std::cos(0.3 * y - 0.2));
+  });
+}
+
+PlanarFeasibility scene() {
+  PlanarFeasibility f;
+  f.lo[0] = f.lo[1] = -15;
+  f.hi[0] = f.hi[1] = 15;
+  f.box_x0 = {-4};
+  f.box_x1 = {1};
+  f.box_y0 = {-3};
+  f.box_y1 = {4};
+  f.disc_x = {5};
+  f.disc_y = {-4};
+  f.disc_r2 = {4};
+  return f;
+}
+
+bool rel_near(double a, double b, double rel) {
+  if (std::isinf(a) || std::isinf(b)) return a == b;
+  return std::abs(a - b) <= rel * std::max(1.0, std::abs(b));
+}
+
+template <class Model>
+void check_rollouts(const Model& model, double (*step_ref)(const Model&, double, double, double, double)) {
+  const PlanarFeasibility feas = scene();
+  UnicycleParams up;
+  up.t_max = 4.0;
+  Rng rng(3);
+  constexpr std::size_t m = 6, W = simd::kLanes;
+  int infeasible = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<double> prim(W * 2 * m);
+    std::array<double, W> theta{}, cost{}, ex{}, ey{};
+    std::array<const double*, W> ptr{};
+    for (std::size_t l = 0; l < W; ++l) {
+      theta[l] = rng.uniform(-3.1, 3.1);
+      for (std::size_t j = 0; j < m; ++j) {
+        prim[l * 2 * m + 2 * j] = rng.uniform(-2.5, 2.5);     // beyond u_max: clamped
+        prim[l * 2 * m + 2 * j + 1] = rng.uniform(-0.5, 5.0);  // beyond [0, t_max]: clamped
+      }
+      ptr[l] = &prim[l * 2 * m];
+    }
+    const std::size_t count = 1 + static_cast<std::size_t>(trial) % W;
+    const double x0 = -10, y0 = 2;
+    rollout_unicycle_batch(up, x0, y0, theta.data(), ptr.data(), count, m, feas, model, cost.data(), ex.data(),
+                           ey.data());
+    for (std::size_t l = 0; l < count; ++l) {
+      std::vector<double> pts;
+      const double ref = rollout_unicycle(
+          up, x0, y0, theta[l], ptr[l], m, [&](double a, double b, double c, double d) { return step_ref(model, a, b, c, d); },
+          [&](double x, double y) { return feas.free(x, y); }, &pts);
+      EXPECT_TRUE(rel_near(cost[l], ref, 1e-9)) << trial << "/" << l << ": " << cost[l] << " vs " << ref;
+      if (std::isinf(ref)) {
+        ++infeasible;
+        continue;
+      }
+      EXPECT_NEAR(ex[l], pts[pts.size() - 2], 1e-9);
+      EXPECT_NEAR(ey[l], pts.back(), 1e-9);
+    }
+  }
+  EXPECT_GT(infeasible, 5);  // the scene does cut some rollouts short
+}
+
+double integral_step_ref(const IntegralStepCost& m, double x0, double y0, double x1, double y1) {
+  return (0.5 * (m.map->sample(x0, y0) + m.map->sample(x1, y1)) + m.epsilon) * std::hypot(x1 - x0, y1 - y0);
+}
+double work_step_ref(const WorkStepCost& m, double x0, double y0, double x1, double y1) {
+  return mechanical_work_step(m.params, std::hypot(x1 - x0, y1 - y0), m.height->sample(x1, y1) - m.height->sample(x0, y0));
+}
+
+TEST(RolloutBatch, IntegralMatchesScalarReference) {
+  const Grid2 g = smooth_map(1.0);
+  check_rollouts(IntegralStepCost{&g, 0.01}, integral_step_ref);
+}
+
+TEST(RolloutBatch, WorkMatchesScalarReference) {
+  const Grid2 g = smooth_map(2.0);
+  check_rollouts(WorkStepCost{&g, MechanicalWorkParams{}}, work_step_ref);
+}
+
+template <class Model>
+void check_polylines(const Model& model) {
+  Rng rng(5);
+  constexpr std::size_t n = 8, W = simd::kLanes;
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<double> pts(W * 2 * n);
+    for (auto& v : pts) v = rng.uniform(-14, 14);
+    pts[2] = pts[0];  // a zero-length segment in lane 0
+    pts[3] = pts[1];
+    std::array<const double*, W> ptr{};
+    for (std::size_t l = 0; l < W; ++l) ptr[l] = &pts[l * 2 * n];
+    std::array<double, W> out{};
+    const std::size_t count = 1 + static_cast<std::size_t>(trial) % W;
+    polyline_costs_batch(model, ptr.data(), count, n, out.data());
+    for (std::size_t l = 0; l < count; ++l) {
+      const double ref = polyline_cost(model, ptr[l], n);
+      EXPECT_TRUE(rel_near(out[l], ref, 1e-12)) << out[l] << " vs " << ref;
+    }
+  }
+}
+
+TEST(PolylineBatch, IntegralMatchesScalarAndApproximatesExactCost) {
+  const Grid2 g = smooth_map(1.0);
+  const IntegralPolylineCost model{&g, 0.01, std::min(g.hx(), g.hy())};
+  check_polylines(model);
+  // The ranking cost is close to the exact per-cell cost on a smooth map.
+  const double pts[] = {-12, -3, -2, 9, 7, 1, 13, 12};
+  double exact = 0;
+  for (int i = 1; i < 4; ++i)
+    exact += line_integral_exact(g, &pts[2 * i - 2], &pts[2 * i]) +
+             0.01 * std::hypot(pts[2 * i] - pts[2 * i - 2], pts[2 * i + 1] - pts[2 * i - 1]);
+  EXPECT_NEAR(polyline_cost(model, pts, 4), exact, 1e-3 * exact);
+}
+
+TEST(PolylineBatch, WorkMatchesScalarAndApproximatesExactCost) {
+  const Grid2 g = smooth_map(2.0);
+  const WorkPolylineCost model{&g, MechanicalWorkParams{}, 0.01};
+  check_polylines(model);
+  const double pts[] = {-12, -3, -2, 9, 7, 1, 13, 12};
+  double exact = 0;
+  for (int i = 1; i < 4; ++i) exact += mechanical_work_segment(g, MechanicalWorkParams{}, &pts[2 * i - 2], &pts[2 * i]);
+  EXPECT_NEAR(polyline_cost(model, pts, 4), exact, 1e-3 * exact);
+}
+
+TEST(EdgeBatch, ExactIntegralMatchesScalarKernel) {
+  const Grid2 g = smooth_map(1.0);
+  Rng rng(9);
+  for (std::size_t n : {1u, 3u, 17u, 64u}) {
+    std::vector<double> ax(n), ay(n), bx(n), by(n), out(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      ax[i] = rng.uniform(-16, 16);  // some beyond the map: clamped values
+      ay[i] = rng.uniform(-16, 16);
+      const double len = i % 5 == 0 ? 0.0 : rng.uniform(0.01, 6.0), dir = rng.uniform(0, 6.3);
+      bx[i] = ax[i] + len * std::cos(dir);
+      by[i] = ay[i] + len * std::sin(dir);
+    }
+    line_integral_exact_batch(g, ax.data(), ay.data(), bx.data(), by.data(), n, out.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a[2] = {ax[i], ay[i]}, b[2] = {bx[i], by[i]};
+      EXPECT_TRUE(rel_near(out[i], line_integral_exact(g, a, b), 1e-12)) << i;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace carrt::kernels
