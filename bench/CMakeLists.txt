@@ -9,3 +9,4 @@ function(carrt_add_benchmark name)
 endfunction()
 
 carrt_add_benchmark(planner_bench planner_bench.cc)
+carrt_add_benchmark(kernels_bench kernels_bench.cc)

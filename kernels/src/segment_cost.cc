@@ -9,20 +9,48 @@
 
 namespace carrt::kernels {
 
+namespace {
+// Where a piece of the segment lies along one axis, as the local cell coordinate
+// w(t) = w0 + sw t in [0, 1] of cell `cell`; outside the grid the clamped map is
+// constant along the axis (sw = 0).
+struct AxisPiece {
+  std::size_t cell;
+  double w0, sw;
+};
+
+AxisPiece axis_piece(double a, double d, double tm, double lo, double inv_h, std::size_t n) {
+  const double g_mid = (a + tm * d - lo) * inv_h;
+  if (g_mid <= 0.0) return {0, 0.0, 0.0};
+  const double last = static_cast<double>(n - 1);
+  if (g_mid >= last) return {n - 2, 1.0, 0.0};
+  const auto cell = std::min(static_cast<std::size_t>(g_mid), n - 2);
+  return {cell, (a - lo) * inv_h - static_cast<double>(cell), d * inv_h};
+}
+}  // namespace
+
 double line_integral_exact(const Grid2& map, const double a[2], const double b[2]) {
   const double dx = b[0] - a[0], dy = b[1] - a[1];
   const double length = std::hypot(dx, dy);
   if (length == 0.0) return 0.0;
-  double f0 = map.sample(a[0], a[1]);
+  const double inv_hx = static_cast<double>(map.cols - 1) / (map.xmax - map.xmin);
+  const double inv_hy = static_cast<double>(map.rows - 1) / (map.ymax - map.ymin);
   double sum = 0.0;
+  // Inside one cell the bilinear map along the line is c0 + c1 t + c2 t^2:
+  // integrate it in closed form from the cell's four corner values.
   detail::for_each_cell_piece(map, a, b, [&](double t0, double t1) {
     const double tm = 0.5 * (t0 + t1);
-    const double fm = map.sample(a[0] + tm * dx, a[1] + tm * dy);
-    const double f1 = t1 >= 1.0 ? map.sample(b[0], b[1]) : map.sample(a[0] + t1 * dx, a[1] + t1 * dy);
-    sum += (t1 - t0) * (f0 + 4.0 * fm + f1);
-    f0 = f1;
+    const AxisPiece px = axis_piece(a[0], dx, tm, map.xmin, inv_hx, map.cols);
+    const AxisPiece py = axis_piece(a[1], dy, tm, map.ymin, inv_hy, map.rows);
+    const double* r0 = &map.values[py.cell * map.cols + px.cell];
+    const double* r1 = r0 + map.cols;
+    const double A = r0[0], B = r0[1] - r0[0], C = r1[0] - r0[0], E = r1[1] - r1[0] - r0[1] + r0[0];
+    const double c0 = A + B * px.w0 + C * py.w0 + E * px.w0 * py.w0;
+    const double c1 = B * px.sw + C * py.sw + E * (px.w0 * py.sw + py.w0 * px.sw);
+    const double c2 = E * px.sw * py.sw;
+    const double s1 = t1 + t0, s2 = t1 * t1 + t1 * t0 + t0 * t0;
+    sum += (t1 - t0) * (c0 + c1 * s1 * 0.5 + c2 * s2 / 3.0);
   });
-  return sum * length / 6.0;
+  return sum * length;
 }
 
 void line_integral_exact_batch(const Grid2& map, const double* ax, const double* ay, const double* bx,
@@ -56,9 +84,22 @@ void line_integral_exact_batch(const Grid2& map, const double* ax, const double*
     const Batch txs = simd::load(xs.data()), txe = simd::load(xe.data());
     const Batch tys = simd::load(ys.data()), tye = simd::load(ye.data());
     Batch t0 = simd::load(t_start.data());
-    Batch f0 = bilinear(map, pax, pay);
-    const Batch fb = bilinear(map, pax + dx, pay + dy);
     Batch sum(0.0);
+    const double inv_hx = static_cast<double>(map.cols - 1) / (map.xmax - map.xmin);
+    const double inv_hy = static_cast<double>(map.rows - 1) / (map.ymax - map.ymin);
+    // The same closed form per cell as line_integral_exact, one segment per lane.
+    auto axis = [](const Batch& a, const Batch& d, const Batch& tm, double lo, double inv_h, std::size_t points,
+                   Batch& cell, Batch& w0, Batch& sw) {
+      const Batch g_mid = (a + tm * d - lo) * inv_h;
+      const double last = static_cast<double>(points - 1);
+      const simd::Mask below = g_mid <= 0.0, above = g_mid >= last;
+      const Batch inside_cell = simd::vmin(simd::vfloor(g_mid), Batch(last - 1.0));
+      cell = simd::select(below, Batch(0.0), simd::select(above, Batch(last - 1.0), inside_cell));
+      w0 = simd::select(below, Batch(0.0), simd::select(above, Batch(1.0), (a - lo) * inv_h - inside_cell));
+      sw = simd::select(below | above, Batch(0.0), d * inv_h);
+    };
+    const auto cols = static_cast<std::int64_t>(map.cols);
+    const double* v = map.values.data();
     simd::Mask active = t0 < 1.0;
     while (simd::any(active)) {
       const Batch px = simd::select(txn < txe, txn, Batch(kInf));
@@ -68,15 +109,23 @@ void line_integral_exact_batch(const Grid2& map, const double* ax, const double*
       tyn = simd::select(py <= t1, tyn + tys, tyn);
       const simd::Mask step = active & (t1 > t0);
       const Batch tm = (t0 + t1) * 0.5;
-      const Batch fm = bilinear(map, pax + tm * dx, pay + tm * dy);
-      const Batch f1 = simd::select(t1 >= 1.0, fb, bilinear(map, pax + t1 * dx, pay + t1 * dy));
-      sum = sum + simd::select(step, (t1 - t0) * (f0 + 4.0 * fm + f1), Batch(0.0));
-      f0 = simd::select(step, f1, f0);
+      Batch cx, ux, sux, cy, uy, suy;
+      axis(pax, dx, tm, map.xmin, inv_hx, map.cols, cx, ux, sux);
+      axis(pay, dy, tm, map.ymin, inv_hy, map.rows, cy, uy, suy);
+      const auto idx = simd::to_index(cy) * cols + simd::to_index(cx);
+      const Batch v00 = simd::gather(v, idx), v01 = simd::gather(v, idx + 1);
+      const Batch v10 = simd::gather(v, idx + cols), v11 = simd::gather(v, idx + cols + 1);
+      const Batch B = v01 - v00, C = v10 - v00, E = v11 - v10 - v01 + v00;
+      const Batch c0 = v00 + B * ux + C * uy + E * ux * uy;
+      const Batch c1 = B * sux + C * suy + E * (ux * suy + uy * sux);
+      const Batch c2 = E * sux * suy;
+      const Batch s1 = t1 + t0, s2 = t1 * t1 + t1 * t0 + t0 * t0;
+      sum = sum + simd::select(step, (t1 - t0) * (c0 + c1 * s1 * 0.5 + c2 * s2 / 3.0), Batch(0.0));
       t0 = simd::select(step, t1, t0);
       active = t0 < 1.0;
     }
     alignas(64) std::array<double, kLanes> o{};
-    simd::store(sum * simd::load(len.data()) / 6.0, o.data());
+    simd::store(sum * simd::load(len.data()), o.data());
     for (std::size_t l = 0; l < count; ++l) out[base + l] = o[l];
   }
 }
