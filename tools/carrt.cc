@@ -20,6 +20,7 @@ struct PlanOptions {
   std::uint64_t seed = 1;
   unsigned threads = 0;
   std::string out;
+  std::string dump_tree;
   bool quiet = false;
   carrt::PlannerSettings settings;
 };
@@ -61,6 +62,7 @@ int run_plan(const PlanOptions& o) {
   if (o.iterations > 0) s.max_iterations = o.iterations;
   s.seed = o.seed;
   s.threads = o.threads;
+  s.record_tree = !o.dump_tree.empty();
   s.validate();
   const carrt::PlanResult r = carrt::plan(scenario, kind, s);
   const nlohmann::json j = carrt::result_to_json(r, scenario.name, kind, s);
@@ -68,6 +70,11 @@ int run_plan(const PlanOptions& o) {
     std::ofstream out(o.out);
     if (!out) throw carrt::InputError("--out: cannot write '" + o.out + "'");
     out << j.dump(1) << '\n';
+  }
+  if (!o.dump_tree.empty()) {
+    std::ofstream out(o.dump_tree);
+    if (!out) throw carrt::InputError("--dump-tree: cannot write '" + o.dump_tree + "'");
+    out << carrt::tree_to_json(r.tree).dump() << '\n';
   }
   if (!o.quiet) {
     std::printf("scenario %s, planner %s, seed %llu, budget %g s\n", scenario.name.c_str(),
@@ -164,6 +171,7 @@ int main(int argc, char** argv) {
   plan->add_option("--threads", po.threads, "Worker threads for CE sample evaluation (0: all cores)");
   plan->add_option("--out", po.out, "Write the result JSON here");
   plan->add_flag("--quiet", po.quiet, "Print nothing on success");
+  plan->add_option("--dump-tree", po.dump_tree, "Write both trees (T and T_e) as JSON here, for `carrt render --tree`");
   plan->add_option("--range", po.settings.range, "Steering range rho")->capture_default_str();
   plan->add_option("--rewire-factor", po.settings.rewire_factor, "gamma / gamma* of Theorem 3")->capture_default_str();
   plan->add_option("--goal-bias", po.settings.goal_bias, "Probability of sampling the goal")->capture_default_str();

@@ -73,6 +73,23 @@ PathCheck check_path(const PlaneScenario& s, const std::vector<std::vector<doubl
   return check_on(make_work_problem(s), path);
 }
 
+nlohmann::json tree_to_json(const TreeDump& t) {
+  nlohmann::json j;
+  j["dim"] = t.dim;
+  auto verts = nlohmann::json::array();
+  auto parents = nlohmann::json::array();
+  const auto d = static_cast<std::size_t>(t.dim);
+  for (std::size_t v = 0; v < t.parent.size(); ++v) {
+    verts.push_back(std::vector<double>(t.positions.begin() + static_cast<std::ptrdiff_t>(v * d),
+                                        t.positions.begin() + static_cast<std::ptrdiff_t>((v + 1) * d)));
+    parents.push_back(t.parent[v] == TreeDump::kNoParent ? -1 : static_cast<long long>(t.parent[v]));
+  }
+  j["vertices"] = verts;
+  j["parent"] = parents;
+  j["in_T"] = t.in_t;
+  return j;
+}
+
 nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_name,
                               PlannerKind kind, const PlannerSettings& settings) {
   nlohmann::json j;

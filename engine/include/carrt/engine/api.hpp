@@ -35,6 +35,9 @@ PathCheck check_path(const PlaneScenario& scenario, const std::vector<std::vecto
 nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_name,
                               PlannerKind kind, const PlannerSettings& settings);
 
+/// {"dim", "vertices": [[...], ...], "parent": [...] (-1 for the root), "in_T": [...]}
+nlohmann::json tree_to_json(const TreeDump& t);
+
 /// Library version, "MAJOR.MINOR.PATCH".
 const char* version();
 

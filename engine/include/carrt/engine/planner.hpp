@@ -587,6 +587,14 @@ class Planner {
         r.path.emplace_back(tree_.pos[v].begin(), tree_.pos[v].end());
       std::reverse(r.path.begin(), r.path.end());
     }
+    if (s_.record_tree) {
+      r.tree.dim = D;
+      for (std::uint32_t v = 0; v < tree_.size(); ++v) {
+        r.tree.positions.insert(r.tree.positions.end(), tree_.pos[v].begin(), tree_.pos[v].end());
+        r.tree.parent.push_back(tree_.parent[v]);
+        r.tree.in_t.push_back(tree_.in_t[v]);
+      }
+    }
     return r;
   }
 

@@ -22,12 +22,23 @@ struct SolveStats {
   double time_s = 0.0;
 };
 
+/// The final trees, when PlannerSettings::record_tree is set: vertex positions,
+/// parents (kNoParent for the root) and membership of T (the rest is T_e only).
+struct TreeDump {
+  static constexpr std::uint32_t kNoParent = 0xFFFFFFFFu;
+  int dim = 0;
+  std::vector<double> positions;  // dim values per vertex
+  std::vector<std::uint32_t> parent;
+  std::vector<std::uint8_t> in_t;
+};
+
 struct PlanResult {
   bool solved = false;
   double cost = 0.0;  // exact cost of `path` under the scenario's cost definition
   std::vector<std::vector<double>> path;  // start ... a point inside the goal region
   std::vector<TraceEntry> trace;
   SolveStats stats;
+  TreeDump tree;  // empty unless requested
 };
 
 }  // namespace carrt

@@ -20,6 +20,7 @@ struct PlannerSettings {
   std::uint64_t max_iterations = std::numeric_limits<std::uint64_t>::max();
   std::uint64_t seed = 1;
   unsigned threads = 0;  // CE sample evaluation; 0 = all cores
+  bool record_tree = false;  // copy both trees into PlanResult::tree
 
   // RRT* (OMPL names)
   double range = 1.0;          // rho: steering range / extension unit
