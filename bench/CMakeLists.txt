@@ -10,3 +10,4 @@ endfunction()
 
 carrt_add_benchmark(planner_bench planner_bench.cc)
 carrt_add_benchmark(kernels_bench kernels_bench.cc)
+carrt_add_benchmark(kdtree_bench kdtree_bench.cc)

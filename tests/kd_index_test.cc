@@ -1,9 +1,14 @@
-// Every KD-index query type against brute force, on fixed-seed random points.
+// Every point index (brute force, nanoflann's dynamic tree, the rebuilt static
+// tree under two tail policies) against an independent brute force, for every
+// query type, in the dimensions the planners use, on fixed-seed random points.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <tuple>
+#include <vector>
 
 #include "carrt/kernels/rng.hpp"
 #include "carrt/spatial/kd_index.hpp"
@@ -11,67 +16,145 @@
 namespace carrt::spatial {
 namespace {
 
-template <int D>
+template <std::size_t D>
 double dist2(const std::array<double, D>& a, const double* q) {
   double s = 0;
-  for (int k = 0; k < D; ++k) s += (a[k] - q[k]) * (a[k] - q[k]);
+  for (std::size_t k = 0; k < D; ++k) s += (q[k] - a[k]) * (q[k] - a[k]);
   return s;
 }
 
-template <int D>
-void check_against_brute_force(std::uint64_t seed) {
-  kernels::Rng rng(seed);
-  std::vector<std::array<double, D>> pts;
-  pts.reserve(3000);
-  KdIndex<D> index(pts);
-  std::vector<std::uint32_t> members;
-  std::vector<std::uint32_t> out;
-  for (int step = 0; step < 3000; ++step) {
-    std::array<double, D> p;
-    for (auto& x : p) x = rng.uniform(-1, 1);
-    pts.push_back(p);
-    // Index only every other arena point, as T indexes a subset of T_e.
-    if (step % 2 == 0) {
-      index.insert(static_cast<std::uint32_t>(step));
-      members.push_back(static_cast<std::uint32_t>(step));
-    }
-    if (members.empty() || step % 97 != 0) continue;
-    for (int qn = 0; qn < 10; ++qn) {
-      double q[D];
-      for (auto& x : q) x = rng.uniform(-1.2, 1.2);
-      // nearest
-      const auto best = *std::min_element(members.begin(), members.end(), [&](auto a, auto b) {
-        return dist2<D>(pts[a], q) < dist2<D>(pts[b], q);
-      });
-      EXPECT_DOUBLE_EQ(dist2<D>(pts[index.nearest(q)], q), dist2<D>(pts[best], q));
-      // radius
-      const double r = 0.35;
-      std::vector<std::uint32_t> expected;
-      for (auto m : members)
-        if (dist2<D>(pts[m], q) < r * r) expected.push_back(m);
-      index.radius(q, r, out);
-      std::vector<std::uint32_t> got = out;
-      std::sort(got.begin(), got.end());
-      std::sort(expected.begin(), expected.end());
-      EXPECT_EQ(got, expected);
-      for (std::size_t i = 1; i < out.size(); ++i)
-        EXPECT_LE(dist2<D>(pts[out[i - 1]], q), dist2<D>(pts[out[i]], q));
-      // k nearest
-      const std::size_t k = 7;
-      std::vector<std::uint32_t> sorted = members;
-      std::sort(sorted.begin(), sorted.end(), [&](auto a, auto b) { return dist2<D>(pts[a], q) < dist2<D>(pts[b], q); });
-      sorted.resize(std::min(k, sorted.size()));
+template <class Index>
+class PointIndexTest : public ::testing::Test {
+ protected:
+  static constexpr std::size_t kDim = std::tuple_size_v<typename Index::Point>;
+  using Point = typename Index::Point;
+
+  /// The members ordered by (distance, id): the order every radius result must have.
+  std::vector<std::uint32_t> by_distance(const std::vector<std::uint32_t>& members, const double* q) const {
+    std::vector<std::uint32_t> sorted = members;
+    std::sort(sorted.begin(), sorted.end(), [&](std::uint32_t a, std::uint32_t b) {
+      const double da = dist2<kDim>(pts_[a], q), db = dist2<kDim>(pts_[b], q);
+      return da < db || (da == db && a < b);
+    });
+    return sorted;
+  }
+
+  void check_queries(const Index& index, const std::vector<std::uint32_t>& members, const double* q, double r) {
+    std::vector<std::uint32_t> out;
+    const std::vector<std::uint32_t> sorted = by_distance(members, q);
+    const auto is_member = [&](std::uint32_t id) { return std::find(members.begin(), members.end(), id) != members.end(); };
+
+    // Nearest: ties may resolve to any of the closest ids, so compare distances.
+    const std::uint32_t got_nearest = index.nearest(q);
+    EXPECT_TRUE(is_member(got_nearest));
+    EXPECT_EQ(dist2<kDim>(pts_[got_nearest], q), dist2<kDim>(pts_[sorted[0]], q));
+
+    // Radius: the exact id sequence, since its order is part of the contract.
+    std::vector<std::uint32_t> expected;
+    for (const auto m : sorted)
+      if (dist2<kDim>(pts_[m], q) < r * r) expected.push_back(m);
+    index.radius(q, r, out);
+    EXPECT_EQ(out, expected);
+
+    // k nearest: the distances match; the ids are distinct members in (distance, id) order.
+    for (const std::size_t k : {std::size_t{0}, std::size_t{1}, std::size_t{7}, std::size_t{40}}) {
       index.knn(q, k, out);
-      ASSERT_EQ(out.size(), sorted.size());
-      for (std::size_t i = 0; i < out.size(); ++i)
-        EXPECT_DOUBLE_EQ(dist2<D>(pts[out[i]], q), dist2<D>(pts[sorted[i]], q));
+      ASSERT_EQ(out.size(), std::min(k, members.size()));
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        EXPECT_TRUE(is_member(out[i]));
+        EXPECT_EQ(dist2<kDim>(pts_[out[i]], q), dist2<kDim>(pts_[sorted[i]], q)) << "k=" << k << " i=" << i;
+        if (i > 0) {
+          const double prev = dist2<kDim>(pts_[out[i - 1]], q), cur = dist2<kDim>(pts_[out[i]], q);
+          EXPECT_TRUE(prev < cur || (prev == cur && out[i - 1] < out[i]));
+        }
+      }
     }
+  }
+
+  std::vector<Point> pts_;  // grows without reserve(), so the arena reallocates under the index
+};
+
+using Implementations = ::testing::Types<
+    BruteForceIndex<2>, DynamicIndex<2>, RebuildIndex<2>, RebuildIndex<2, 8, 2>, ForestIndex<2>, ForestIndex<2, 3>,  //
+    BruteForceIndex<5>, DynamicIndex<5>, RebuildIndex<5>, RebuildIndex<5, 8, 2>, ForestIndex<5>, ForestIndex<5, 3>,  //
+    BruteForceIndex<10>, DynamicIndex<10>, RebuildIndex<10>, RebuildIndex<10, 8, 2>, ForestIndex<10>, ForestIndex<10, 3>>;
+TYPED_TEST_SUITE(PointIndexTest, Implementations);
+
+// Random points, half of them indexed (as T indexes a subset of T_e), queried
+// after every insert early on (every tail/rebuild boundary of small trees) and
+// periodically later, with radii from empty to a few dozen neighbours.
+TYPED_TEST(PointIndexTest, MatchesBruteForceOnRandomPoints) {
+  constexpr std::size_t D = TestFixture::kDim;
+  kernels::Rng rng(1000 + D);
+  TypeParam index(this->pts_);
+  std::vector<std::uint32_t> members;
+  for (std::uint32_t step = 0; step < 3000; ++step) {
+    typename TypeParam::Point p;
+    for (auto& x : p) x = rng.uniform(-1, 1);
+    this->pts_.push_back(p);
+    if (step % 2 == 0) {
+      index.insert(step);
+      members.push_back(step);
+      ASSERT_EQ(index.size(), members.size());
+    }
+    if (members.empty() || (step > 300 && step % 97 != 0)) continue;
+    for (int qn = 0; qn < (step > 300 ? 8 : 1); ++qn) {
+      std::array<double, D> q;
+      for (auto& x : q) x = rng.uniform(-1.2, 1.2);
+      const double r = rng.uniform(0.0, 0.8) * std::sqrt(static_cast<double>(D));
+      this->check_queries(index, members, q.data(), r);
+      if (this->HasFailure()) return;  // one failing query is enough output
+    }
+  }
+  EXPECT_EQ(index.ids(), members);
+}
+
+// Integer-grid points queried at grid points and midpoints: many exactly equal
+// distances, where only the (distance, id) rule fixes the radius order, and
+// integer radii, so points exactly on the sphere test that the ball is open.
+TYPED_TEST(PointIndexTest, BreaksDistanceTiesById) {
+  constexpr std::size_t D = TestFixture::kDim;
+  kernels::Rng rng(77 + D);
+  TypeParam index(this->pts_);
+  std::vector<std::uint32_t> members;
+  for (std::uint32_t id = 0; id < 600; ++id) {
+    typename TypeParam::Point p;
+    for (auto& x : p) x = static_cast<double>(rng.below(4));
+    this->pts_.push_back(p);
+    index.insert(id);
+    members.push_back(id);
+    if (id % 37 != 0) continue;
+    std::array<double, D> q;
+    for (auto& x : q) x = 0.5 * static_cast<double>(rng.below(7));
+    this->check_queries(index, members, q.data(), 1.0 + static_cast<double>(rng.below(2)));
+    if (this->HasFailure()) return;
   }
 }
 
-TEST(KdIndex, MatchesBruteForce2d) { check_against_brute_force<2>(1); }
-TEST(KdIndex, MatchesBruteForce5d) { check_against_brute_force<5>(2); }
-TEST(KdIndex, MatchesBruteForce10d) { check_against_brute_force<10>(3); }
+// Two indices fed the same inserts answer identically (no hidden state).
+TYPED_TEST(PointIndexTest, IsDeterministic) {
+  constexpr std::size_t D = TestFixture::kDim;
+  kernels::Rng rng(5);
+  for (int i = 0; i < 1000; ++i) {
+    typename TypeParam::Point p;
+    for (auto& x : p) x = rng.uniform(0, 1);
+    this->pts_.push_back(p);
+  }
+  TypeParam a(this->pts_), b(this->pts_);
+  for (std::uint32_t id = 0; id < 1000; id += 1) a.insert(id), b.insert(id);
+  std::vector<std::uint32_t> out_a, out_b;
+  for (int qn = 0; qn < 50; ++qn) {
+    std::array<double, D> q;
+    for (auto& x : q) x = rng.uniform(0, 1);
+    EXPECT_EQ(a.nearest(q.data()), b.nearest(q.data()));
+    a.knn(q.data(), 9, out_a);
+    b.knn(q.data(), 9, out_b);
+    EXPECT_EQ(out_a, out_b);
+    a.radius(q.data(), 0.3, out_a);
+    b.radius(q.data(), 0.3, out_b);
+    EXPECT_EQ(out_a, out_b);
+  }
+}
 
 }  // namespace
 }  // namespace carrt::spatial
