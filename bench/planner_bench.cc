@@ -12,6 +12,7 @@ const carrt::PlaneScenario& p1_scenario() {
 
 void run_planner(benchmark::State& state, carrt::PlannerKind kind) {
   carrt::PlannerSettings s;
+  s.profile = state.range(1) != 0;  // the built-in per-phase profile on (1) or off (0)
   s.time_limit_s = 1e6;
   s.max_iterations = static_cast<std::uint64_t>(state.range(0));
   s.threads = 1;
@@ -30,10 +31,11 @@ void BM_Plan_CarrtW(benchmark::State& state) { run_planner(state, carrt::Planner
 void BM_Plan_CarrtM(benchmark::State& state) { run_planner(state, carrt::PlannerKind::CarrtM); }
 void BM_Plan_Rrt(benchmark::State& state) { run_planner(state, carrt::PlannerKind::Rrt); }
 
-BENCHMARK(BM_Plan_Rrt)->Arg(20000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Plan_RrtStar)->Arg(20000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Plan_CarrtW)->Arg(20000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Plan_CarrtM)->Arg(20000)->Unit(benchmark::kMillisecond);
+// Args: iterations, profile on/off (the profiling overhead is the ratio of the two).
+BENCHMARK(BM_Plan_Rrt)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Plan_RrtStar)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Plan_CarrtW)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Plan_CarrtM)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

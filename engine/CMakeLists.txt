@@ -2,6 +2,7 @@ add_library(carrt_engine
   src/api.cc
   src/scenario.cc
   src/settings.cc
+  src/profile.cc
 )
 add_library(carrt::engine ALIAS carrt_engine)
 target_include_directories(carrt_engine PUBLIC

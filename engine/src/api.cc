@@ -106,6 +106,19 @@ nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_n
   auto trace = nlohmann::json::array();
   for (const auto& t : r.trace) trace.push_back({{"t", t.t}, {"iterations", t.iterations}, {"cost", t.cost}});
   j["trace"] = trace;
+  if (r.profile.enabled) j["profile"] = profile_to_json(r.profile);
+  if (!r.profile_samples.empty()) {
+    auto samples = nlohmann::json::array();
+    for (const auto& p : r.profile_samples)
+      samples.push_back({{"iterations", p.iterations},
+                         {"t", p.t},
+                         {"vertices_T", p.vertices_t},
+                         {"vertices_Te", p.vertices_te},
+                         {"long_extensions", p.long_extensions},
+                         {"standard_extensions", p.standard_extensions},
+                         {"phases", profile_to_json(p.profile)}});
+    j["profile_samples"] = samples;
+  }
   j["stats"] = {{"iterations", r.stats.iterations},
                 {"vertices_T", r.stats.vertices_t},
                 {"vertices_Te", r.stats.vertices_te},

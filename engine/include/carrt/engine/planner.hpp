@@ -16,6 +16,7 @@
 
 #include "carrt/engine/cost.hpp"
 #include "carrt/engine/errors.hpp"
+#include "carrt/engine/profile.hpp"
 #include "carrt/engine/result.hpp"
 #include "carrt/engine/settings.hpp"
 #include "carrt/engine/tree.hpp"
@@ -100,11 +101,16 @@ class Planner {
   /// the cheapest goal-reaching path of T_e.
   PlanResult solve() {
     start_clock();
+    prof_.start(s_.profile || s_.trace || s_.profile_every > 0, t0_,
+                static_cast<std::size_t>(arena_.max_concurrency()));
     if (tree_.size() == 0) add_vertex(problem_.start, kNoVertex, 0.0, true);
     while (stats_.iterations < s_.max_iterations && !out_of_time()) {
+      if (s_.trace) prof_.set_tracing(trace_this_iteration(stats_.iterations));
       iterate();
       ++stats_.iterations;
+      if (s_.profile_every > 0 && stats_.iterations % s_.profile_every == 0) snapshot();
     }
+    prof_.set_tracing(false);
     return result();
   }
 
@@ -136,6 +142,32 @@ class Planner {
     signed char valid;  // -1 unknown, 0 colliding, 1 free
   };
 
+  /// The first trace_full_iterations iterations are traced; after that the stride
+  /// doubles every trace_full_iterations traced iterations, so a trace of n
+  /// iterations holds O(trace_full_iterations * log n) of them.
+  bool trace_this_iteration(std::uint64_t it) const {
+    const std::uint64_t n = s_.trace_full_iterations;
+    if (it < n) return true;
+    std::uint64_t stride = 2, start = n;
+    while (it >= start + stride * n) {
+      start += stride * n;
+      stride *= 2;
+    }
+    return (it - start) % stride == 0;
+  }
+
+  void snapshot() {
+    ProfileSample p;
+    p.iterations = stats_.iterations;
+    p.t = elapsed();
+    p.vertices_t = vertices_t_;
+    p.vertices_te = tree_.size();
+    p.long_extensions = stats_.long_extensions;
+    p.standard_extensions = stats_.standard_extensions;
+    p.profile = prof_.profile;
+    samples_.push_back(p);
+  }
+
   void start_clock() {
     t0_ = Clock::now();
     deadline_ = t0_ + std::chrono::duration_cast<Clock::duration>(
@@ -154,6 +186,7 @@ class Planner {
 
   // ---- Sample ---------------------------------------------------------------
   State sample() {
+    auto scope = prof_.scope(Phase::Sample, 1);
     State x{};
     if (s_.goal_bias > 0 && rng_.uniform() < s_.goal_bias) {
       for (int attempt = 0; attempt < 100; ++attempt) {
@@ -177,7 +210,11 @@ class Planner {
   // ---- One iteration of Algorithm 2 -----------------------------------------
   void iterate() {
     const State x_rand = sample();
-    const std::uint32_t nearest = index_t().nearest(x_rand.data());
+    std::uint32_t nearest;
+    {
+      auto scope = prof_.scope(Phase::Nearest, 1);
+      nearest = index_t().nearest(x_rand.data());
+    }
     if (carrt() && distance(tree_.pos[nearest], x_rand) > s_.ce_threshold) {
       if (extend_long(nearest, x_rand)) return;
     }
@@ -192,7 +229,7 @@ class Planner {
     if (d > s_.range)
       for (int k = 0; k < D; ++k) x_new[k] = from[k] + (x_rand[k] - from[k]) * (s_.range / d);
     ++stats_.standard_extensions;
-    if (problem_.segment_valid(from, x_new)) connect(nearest, x_new, true);
+    if (collision_free(from, x_new)) connect(nearest, x_new, true);
   }
 
   /// Lines 7-13 of Algorithm 2. False when CE found no feasible path (the
@@ -201,7 +238,12 @@ class Planner {
     ++stats_.ce_extensions;
     const CeOutcome ce = ce_extend(tree_.pos[nearest], x_rand);
     if (!ce.ok) return false;
-    const std::vector<State> pieces = fragment(ce.path);
+    std::vector<State> pieces;
+    {
+      auto scope = prof_.scope(Phase::Fragment);
+      pieces = fragment(ce.path);
+      prof_.add_items(Phase::Fragment, pieces.size());
+    }
     if (pieces.empty()) return false;
     std::uint32_t prev = connect(nearest, pieces[0], true);  // Plan_DoubleTrees
     if (prev == kNoVertex) return false;
@@ -238,21 +280,28 @@ class Planner {
   /// Near(T_e, x_new), then rewires. Returns the new vertex or kNoVertex.
   std::uint32_t connect(std::uint32_t nearest, const State& x_new, bool into_t) {
     if (distance(tree_.pos[nearest], x_new) == 0.0) return kNoVertex;
-    choose_parent(nearest, x_new);
-    std::size_t chosen = cand_.size();
-    for (std::size_t i = 0; i < cand_.size(); ++i) {
-      Candidate& c = cand_[order_[i]];
-      c.valid = problem_.segment_valid(tree_.pos[c.v], x_new) ? 1 : 0;
-      if (c.valid) {
-        chosen = order_[i];
-        break;
+    std::size_t chosen;
+    {
+      auto scope = prof_.scope(Phase::ChooseParent);
+      choose_parent(nearest, x_new);
+      chosen = cand_.size();
+      for (std::size_t i = 0; i < cand_.size(); ++i) {
+        Candidate& c = cand_[order_[i]];
+        c.valid = collision_free(tree_.pos[c.v], x_new) ? 1 : 0;
+        if (c.valid) {
+          chosen = order_[i];
+          break;
+        }
       }
     }
     if (chosen == cand_.size()) return kNoVertex;
     const Candidate parent = cand_[chosen];
     if (into_t && carrt() && !tree_.in_t[parent.v]) update_tree(parent.v);  // Algorithm 6
     const std::uint32_t v = add_vertex(x_new, parent.v, parent.edge, into_t || !carrt());
-    if (kind_ != PlannerKind::Rrt) rewire(v, chosen, into_t);
+    if (kind_ != PlannerKind::Rrt) {
+      auto scope = prof_.scope(into_t || !carrt() ? Phase::RewireT : Phase::RewireTe);
+      rewire(v, chosen, into_t);
+    }
     return v;
   }
 
@@ -265,10 +314,13 @@ class Planner {
     from_.clear();
     from_.push_back(nearest);
     if (kind_ != PlannerKind::Rrt) {
+      auto scope = prof_.scope(Phase::Near);
       index_te_.radius(x_new.data(), near_radius(), near_);
+      prof_.add_items(Phase::Near, near_.size());
       for (const auto u : near_)
         if (u != nearest) from_.push_back(u);
     }
+    auto edge_scope = prof_.scope(Phase::EdgeCost, from_.size());
     // All edge costs of this step in one call, so the objective can batch them.
     edges_.resize(from_.size());
     if constexpr (requires { problem_.objective.motion_costs_to(nullptr, std::size_t{}, x_new, nullptr); }) {
@@ -292,9 +344,13 @@ class Planner {
     for (std::size_t i = 0; i < cand_.size(); ++i) {
       if (i == chosen) continue;
       Candidate& c = cand_[i];
-      const double e = Problem::Objective::kSymmetric ? c.edge : edge_cost(x_new, tree_.pos[c.v]);
+      double e = c.edge;
+      if constexpr (!Problem::Objective::kSymmetric) {
+        auto scope = prof_.scope(Phase::EdgeCost, 1);
+        e = edge_cost(x_new, tree_.pos[c.v]);
+      }
       if (!(tree_.cost[v] + e < tree_.cost[c.v])) continue;
-      if (c.valid < 0) c.valid = problem_.segment_valid(x_new, tree_.pos[c.v]) ? 1 : 0;
+      if (c.valid < 0) c.valid = collision_free(x_new, tree_.pos[c.v]) ? 1 : 0;
       if (!c.valid) continue;
       if (carrt()) {
         if (into_t && !tree_.in_t[c.v]) {
@@ -311,7 +367,9 @@ class Planner {
 
   /// Update_Tree (Algorithm 6): adds v and its T_e ancestors to T.
   void update_tree(std::uint32_t v) {
+    auto scope = prof_.scope(Phase::UpdateTree);
     while (v != kNoVertex && !tree_.in_t[v]) {
+      prof_.add_items(Phase::UpdateTree, 1);
       mark_in_t(v);
       v = tree_.parent[v];
     }
@@ -321,6 +379,11 @@ class Planner {
     tree_.in_t[v] = 1;
     index_t_.insert(v);
     ++vertices_t_;
+  }
+
+  bool collision_free(const State& a, const State& b) {
+    auto scope = prof_.scope(Phase::CollisionCheck, 1);
+    return problem_.segment_valid(a, b);
   }
 
   std::uint32_t add_vertex(const State& x, std::uint32_t parent, double edge, bool in_t) {
@@ -343,6 +406,7 @@ class Planner {
 
   // ---- CE_Extend with waypoint primitives (CARRT*(W)) ------------------------
   CeOutcome ce_waypoints(const State& from, const State& to) {
+    auto scope = prof_.scope(Phase::CeExtend);
     const std::size_t m = s_.ce_primitives, k = D, P = m * k, N = s_.ce_samples;
     const double dist = distance(from, to);
     kernels::GaussianPrimitives g;
@@ -363,16 +427,26 @@ class Planner {
     std::vector<double> buf(N * P), costs(N);
     CeOutcome out;
     for (unsigned it = 0; it < s_.ce_iterations && !out_of_time(); ++it) {
-      const auto chol = kernels::cholesky_factors(g);
-      for (std::size_t i = 0; i < N; ++i) {
-        double* w = &buf[i * P];
-        kernels::sample_gaussians(g, chol, rng_, w);
-        for (std::size_t j = 0; j < m; ++j)
-          for (std::size_t a = 0; a < k; ++a)
-            w[j * k + a] = std::clamp(w[j * k + a], problem_.lo[a], problem_.hi[a]);
+      {
+        auto sampling = prof_.scope(Phase::CeSample, N);
+        const auto chol = kernels::cholesky_factors(g);
+        for (std::size_t i = 0; i < N; ++i) {
+          double* w = &buf[i * P];
+          kernels::sample_gaussians(g, chol, rng_, w);
+          for (std::size_t j = 0; j < m; ++j)
+            for (std::size_t a = 0; a < k; ++a)
+              w[j * k + a] = std::clamp(w[j * k + a], problem_.lo[a], problem_.hi[a]);
+        }
       }
-      evaluate_blocks(N, [&](std::size_t begin, std::size_t count) { rank(&buf[begin * P], count, &costs[begin]); });
-      const auto elite = kernels::select_smallest(costs, elite_count());
+      {
+        auto evaluation = prof_.scope(Phase::CeEvaluate, N * (m + 1));
+        evaluate_blocks(N, [&](std::size_t begin, std::size_t count) { rank(&buf[begin * P], count, &costs[begin]); });
+      }
+      std::vector<std::size_t> elite;
+      {
+        auto selection = prof_.scope(Phase::CeSelect, N);
+        elite = kernels::select_smallest(costs, elite_count());
+      }
       refit(elite, elite.empty() ? kInf : costs[elite.back()], buf, P, best, best_cost, g);
       if (!elite.empty() && costs[elite[0]] < best_cost) {
         best_cost = costs[elite[0]];
@@ -444,7 +518,7 @@ class Planner {
   /// far taking the place of the worst elite when it is cheaper.
   void refit(const std::vector<std::size_t>& elite, double worst_elite_cost,
              const std::vector<double>& buf, std::size_t P, const std::vector<double>& best, double best_cost,
-             kernels::GaussianPrimitives& g) const {
+             kernels::GaussianPrimitives& g) {
     std::vector<const double*> ptrs;
     for (const auto e : elite) ptrs.push_back(&buf[e * P]);
     if (std::isfinite(best_cost)) {
@@ -452,6 +526,7 @@ class Planner {
       else if (best_cost < worst_elite_cost) ptrs.back() = best.data();
     }
     if (ptrs.size() < 2) return;  // too few feasible samples: keep the distribution
+    auto scope = prof_.scope(Phase::CeUpdate, ptrs.size());
     kernels::refit_gaussians(ptrs, s_.ce_min_sigma * s_.ce_min_sigma, g);
   }
 
@@ -464,7 +539,10 @@ class Planner {
     const std::size_t blocks = (n + W - 1) / W;
     arena_.execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+        const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
+        prof_.worker_event(slot, Phase::CeEvaluate, 'B');
         for (std::size_t b = r.begin(); b != r.end(); ++b) f(b * W, std::min(W, n - b * W));
+        prof_.worker_event(slot, Phase::CeEvaluate, 'E');
       });
     });
   }
@@ -473,6 +551,7 @@ class Planner {
   // Parameters of one sample: [heading offset at x_nearest, u_1, t_1, ..., u_m, t_m].
   // The tree stores positions only, so the initial heading is free and optimised too.
   CeOutcome ce_motion(const State& from, const State& to) {
+    auto scope = prof_.scope(Phase::CeExtend);
     CeOutcome out;
     if constexpr (kHasUnicycle) {
       const std::size_t m = s_.ce_primitives, P = 1 + 2 * m, N = s_.ce_samples;
@@ -514,45 +593,57 @@ class Planner {
       double closest_end = std::isfinite(best_cost) ? best_end : kInf;
       const auto n_near = std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(s_.ce_elite_near * static_cast<double>(N))));
       for (unsigned it = 0; it < s_.ce_iterations && !out_of_time(); ++it) {
-        const auto chol = kernels::cholesky_factors(g);
-        for (std::size_t i = 0; i < N; ++i) {
-          double* w = &buf[i * P];
-          kernels::sample_gaussians(g, chol, rng_, w);
-          w[0] = std::clamp(w[0], -std::numbers::pi, std::numbers::pi);
-          for (std::size_t j = 0; j < m; ++j) {
-            w[1 + 2 * j] = std::clamp(w[1 + 2 * j], -up.u_max, up.u_max);
-            w[2 + 2 * j] = std::clamp(w[2 + 2 * j], 0.0, up.t_max);
+        std::uint64_t steps = 0;  // rollout steps, for the profile
+        {
+          auto sampling = prof_.scope(Phase::CeSample, N);
+          const auto chol = kernels::cholesky_factors(g);
+          for (std::size_t i = 0; i < N; ++i) {
+            double* w = &buf[i * P];
+            kernels::sample_gaussians(g, chol, rng_, w);
+            w[0] = std::clamp(w[0], -std::numbers::pi, std::numbers::pi);
+            for (std::size_t j = 0; j < m; ++j) {
+              w[1 + 2 * j] = std::clamp(w[1 + 2 * j], -up.u_max, up.u_max);
+              w[2 + 2 * j] = std::clamp(w[2 + 2 * j], 0.0, up.t_max);
+              steps += static_cast<std::uint64_t>(std::lround(w[2 + 2 * j] / up.dt));
+            }
           }
         }
-        evaluate_blocks(N, [&](std::size_t begin, std::size_t count) {
-          constexpr std::size_t W = kernels::simd::kLanes;
-          std::array<double, W> theta{}, ex{}, ey{};
-          std::array<const double*, W> prim{};
-          for (std::size_t l = 0; l < count; ++l) {
-            theta[l] = theta0 + buf[(begin + l) * P];
-            prim[l] = &buf[(begin + l) * P + 1];
-          }
-          kernels::rollout_unicycle_batch(up, from[0], from[1], theta.data(), prim.data(), count, m,
-                                          problem_.feasibility, obj.rollout_model(), &costs[begin],
-                                          ex.data(), ey.data());
-          for (std::size_t l = 0; l < count; ++l) ends[begin + l] = std::hypot(ex[l] - to[0], ey[l] - to[1]);
-        });
-        // Layer 1: at most eta_a N_t feasible samples, those ending within
-        // arrive_tol of x_rand; while fewer than two arrive, the closest ones.
-        std::vector<double> end_score(N);
-        for (std::size_t i = 0; i < N; ++i) end_score[i] = std::isfinite(costs[i]) ? ends[i] : kInf;
-        auto near_set = kernels::select_smallest(end_score, n_near);
-        if (!near_set.empty() && ends[near_set[0]] < closest_end) {
-          closest_end = ends[near_set[0]];
-          std::copy(&buf[near_set[0] * P], &buf[near_set[0] * P] + P, closest.begin());
+        {
+          auto evaluation = prof_.scope(Phase::CeEvaluate, steps);
+          evaluate_blocks(N, [&](std::size_t begin, std::size_t count) {
+            constexpr std::size_t W = kernels::simd::kLanes;
+            std::array<double, W> theta{}, ex{}, ey{};
+            std::array<const double*, W> prim{};
+            for (std::size_t l = 0; l < count; ++l) {
+              theta[l] = theta0 + buf[(begin + l) * P];
+              prim[l] = &buf[(begin + l) * P + 1];
+            }
+            kernels::rollout_unicycle_batch(up, from[0], from[1], theta.data(), prim.data(), count, m,
+                                            problem_.feasibility, obj.rollout_model(), &costs[begin],
+                                            ex.data(), ey.data());
+            for (std::size_t l = 0; l < count; ++l) ends[begin + l] = std::hypot(ex[l] - to[0], ey[l] - to[1]);
+          });
         }
-        std::size_t arrived = 0;
-        while (arrived < near_set.size() && ends[near_set[arrived]] <= arrive_tol) ++arrived;
-        if (arrived >= 2) near_set.resize(arrived);
-        // Layer 2: the eta_b N_t cheapest of those.
-        std::vector<double> layer2(N, kInf);
-        for (const auto i : near_set) layer2[i] = costs[i];
-        const auto elite = kernels::select_smallest(layer2, elite_count());
+        std::vector<std::size_t> elite;
+        {
+          auto selection = prof_.scope(Phase::CeSelect, N);
+          // Layer 1: at most eta_a N_t feasible samples, those ending within
+          // arrive_tol of x_rand; while fewer than two arrive, the closest ones.
+          std::vector<double> end_score(N);
+          for (std::size_t i = 0; i < N; ++i) end_score[i] = std::isfinite(costs[i]) ? ends[i] : kInf;
+          auto near_set = kernels::select_smallest(end_score, n_near);
+          if (!near_set.empty() && ends[near_set[0]] < closest_end) {
+            closest_end = ends[near_set[0]];
+            std::copy(&buf[near_set[0] * P], &buf[near_set[0] * P] + P, closest.begin());
+          }
+          std::size_t arrived = 0;
+          while (arrived < near_set.size() && ends[near_set[arrived]] <= arrive_tol) ++arrived;
+          if (arrived >= 2) near_set.resize(arrived);
+          // Layer 2: the eta_b N_t cheapest of those.
+          std::vector<double> layer2(N, kInf);
+          for (const auto i : near_set) layer2[i] = costs[i];
+          elite = kernels::select_smallest(layer2, elite_count());
+        }
         refit(elite, elite.empty() ? kInf : costs[elite.back()], buf, P, best, best_cost, g);
         for (const auto e : elite)
           if (ends[e] <= arrive_tol && costs[e] < best_cost) {
@@ -580,6 +671,9 @@ class Planner {
     r.stats.vertices_t = vertices_t_;
     r.stats.time_s = elapsed();
     r.trace = trace_;
+    r.profile = prof_.profile;
+    r.profile_samples = samples_;
+    if (s_.trace) r.phase_trace = prof_.trace;
     if (best_goal_ != kNoVertex) {
       r.solved = true;
       r.cost = tree_.cost[best_goal_];
@@ -619,6 +713,8 @@ class Planner {
   std::vector<std::uint32_t> from_;
   std::vector<const State*> from_pos_;
   std::vector<double> edges_;
+  PhaseProfiler prof_;
+  std::vector<ProfileSample> samples_;
 };
 
 }  // namespace carrt

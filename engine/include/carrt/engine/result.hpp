@@ -4,26 +4,35 @@
 #include <string>
 #include <vector>
 
+#include "carrt/engine/profile.hpp"
+
 namespace carrt {
 
+/// One strict improvement of the best goal cost during a solve; PlanResult::trace
+/// holds them in order (the anytime cost-over-time curve).
 struct TraceEntry {
   double t;                  // seconds since the solve started
   std::uint64_t iterations;  // iterations completed when the best cost improved
   double cost;               // the new best cost
 };
 
+/// Counters of one solve (the "stats" object of the result JSON,
+/// docs/scenario-format.md). For RRT and RRT*, vertices_t == vertices_te and the
+/// CE counters are 0.
 struct SolveStats {
-  std::uint64_t iterations = 0;
-  std::uint64_t vertices_t = 0;
-  std::uint64_t vertices_te = 0;
+  std::uint64_t iterations = 0;          // completed iterations of Algorithm 2
+  std::uint64_t vertices_t = 0;          // |V|, vertices of T (root included)
+  std::uint64_t vertices_te = 0;         // |V_e|, vertices of T_e (a superset of T)
   std::uint64_t ce_extensions = 0;       // CE_Extend calls
   std::uint64_t long_extensions = 0;     // CE_Extend calls that produced a path
-  std::uint64_t standard_extensions = 0;
-  double time_s = 0.0;
+  std::uint64_t standard_extensions = 0;  // Steer attempts, fall-backs included
+  double time_s = 0.0;                   // wall-clock solve time, seconds
 };
 
 /// The final trees, when PlannerSettings::record_tree is set: vertex positions,
 /// parents (kNoParent for the root) and membership of T (the rest is T_e only).
+/// Vertex 0 is the root (the start); O(|V_e|) memory. carrt::tree_to_json turns
+/// it into the file of `carrt plan --dump-tree`.
 struct TreeDump {
   static constexpr std::uint32_t kNoParent = 0xFFFFFFFFu;
   int dim = 0;
@@ -32,6 +41,10 @@ struct TreeDump {
   std::vector<std::uint8_t> in_t;
 };
 
+/// The outcome of one solve: a plain value, owned by the caller. When !solved,
+/// `path` is empty and `cost` is 0 (meaningless); otherwise `path` runs from the
+/// start to the cheapest vertex of T_e inside the goal disc and `cost` is its
+/// exact cost, in the units of the scenario's cost definition.
 struct PlanResult {
   bool solved = false;
   double cost = 0.0;  // exact cost of `path` under the scenario's cost definition
@@ -39,6 +52,9 @@ struct PlanResult {
   std::vector<TraceEntry> trace;
   SolveStats stats;
   TreeDump tree;  // empty unless requested
+  Profile profile;                             // per-phase totals (profile.enabled)
+  std::vector<ProfileSample> profile_samples;  // every profile_every iterations
+  PhaseTrace phase_trace;                      // when PlannerSettings::trace
 };
 
 }  // namespace carrt

@@ -8,12 +8,24 @@
 
 namespace carrt {
 
+/// The four planners of docs/planners.md, all run by carrt::Planner: RRT, RRT*,
+/// CARRT*(W) (cross-entropy extensions with waypoint primitives) and CARRT*(M)
+/// (unicycle motion primitives).
 enum class PlannerKind { Rrt, RrtStar, CarrtW, CarrtM };
 
 /// "rrt", "rrtstar", "carrt-w", "carrt-m". Throws InputError for anything else.
+/// Case-sensitive. Thread-safe (no state); O(1).
 PlannerKind parse_planner_kind(std::string_view name);
+/// The CLI name of `kind`, the inverse of parse_planner_kind. The view refers to
+/// static storage. Thread-safe; O(1).
 std::string_view planner_name(PlannerKind kind);
 
+/// Everything a solve needs besides the problem: stopping criteria, seed, worker
+/// threads and the RRT* / CARRT* parameters (docs/planners.md lists them all).
+/// Units: seconds (time_limit_s), metres (range, ce_threshold), radians and
+/// rad/s (u_max, ce_heading_sigma); the CE shares are fractions in (0, 1].
+/// A plain value type: copy it freely; reading one object from several threads
+/// is safe. plan() and Planner validate it, so calling validate() is optional.
 struct PlannerSettings {
   // Stopping: whichever comes first. time_limit_s <= 0 is invalid.
   double time_limit_s = 1.0;
@@ -21,6 +33,10 @@ struct PlannerSettings {
   std::uint64_t seed = 1;
   unsigned threads = 0;  // CE sample evaluation; 0 = all cores
   bool record_tree = false;  // copy both trees into PlanResult::tree
+  bool profile = true;                 // per-phase time / calls / items in PlanResult::profile
+  std::uint64_t profile_every = 0;     // > 0: a cumulative snapshot every this many iterations
+  bool trace = false;                  // record phase begin/end events (bounded, see docs)
+  std::uint64_t trace_full_iterations = 200;  // traced in full; later ones at doubling strides
 
   // RRT* (OMPL names)
   double range = 1.0;          // rho: steering range / extension unit
@@ -39,7 +55,8 @@ struct PlannerSettings {
   double u_max = 1.5707963267948966;  // motion primitives: |angular velocity| bound, rad/s
   double ce_heading_sigma = 1.0;      // motion primitives: initial std. dev. of the start heading, rad
 
-  /// Throws InputError naming the first invalid parameter.
+  /// Throws InputError naming the first invalid parameter (the rules are in
+  /// docs/planners.md). Thread-safe (const, no state); O(1).
   void validate() const;
 };
 
