@@ -43,6 +43,38 @@ add_subdirectory(spatial)
 add_subdirectory(engine)
 add_subdirectory(tools)
 
+# ---- Installation and the CMake package: find_package(carrt) -----------------
+# cmake --install BUILD --prefix P puts the headers in P/include, the static
+# libraries in P/lib, carrt in P/bin, render.py in P/share/carrt and the package
+# files (carrtConfig.cmake, carrtConfigVersion.cmake, carrtTargets.cmake) in
+# P/lib/cmake/carrt. The targets are exported as carrt::kernels, carrt::spatial and
+# carrt::engine; carrt_warnings is linked as $<BUILD_INTERFACE:...> and not exported.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(CARRT_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/carrt")
+set(CARRT_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/carrt")
+set_target_properties(carrt_kernels PROPERTIES EXPORT_NAME kernels)
+set_target_properties(carrt_spatial PROPERTIES EXPORT_NAME spatial)
+set_target_properties(carrt_engine PROPERTIES EXPORT_NAME engine)
+# The public headers are C++20; consumers get the standard from the targets.
+target_compile_features(carrt_kernels INTERFACE cxx_std_20)
+install(DIRECTORY kernels/include/ spatial/include/ engine/include/
+        DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
+# (The include directory is already in each target's $<INSTALL_INTERFACE:include>.)
+install(TARGETS carrt_kernels carrt_spatial carrt_engine EXPORT carrtTargets
+        ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS carrt RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+install(PROGRAMS tools/render.py DESTINATION "${CARRT_INSTALL_DATADIR}")
+install(EXPORT carrtTargets NAMESPACE carrt:: DESTINATION "${CARRT_INSTALL_CMAKEDIR}")
+configure_package_config_file(cmake/carrtConfig.cmake.in "${PROJECT_BINARY_DIR}/carrtConfig.cmake"
+                              INSTALL_DESTINATION "${CARRT_INSTALL_CMAKEDIR}"
+                              PATH_VARS CMAKE_INSTALL_INCLUDEDIR CARRT_INSTALL_DATADIR)
+# The version comes from project(carrt VERSION ...) above, its only definition.
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/carrtConfigVersion.cmake"
+                                 VERSION "${PROJECT_VERSION}" COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/carrtConfig.cmake" "${PROJECT_BINARY_DIR}/carrtConfigVersion.cmake"
+        DESTINATION "${CARRT_INSTALL_CMAKEDIR}")
+
 if(CARRT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

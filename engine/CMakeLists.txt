@@ -8,6 +8,6 @@ add_library(carrt::engine ALIAS carrt_engine)
 target_include_directories(carrt_engine PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(carrt_engine PUBLIC carrt::spatial carrt::kernels nlohmann_json::nlohmann_json
-                                          TBB::tbb PRIVATE carrt_warnings)
+                                          TBB::tbb PRIVATE $<BUILD_INTERFACE:carrt_warnings>)
 target_compile_definitions(carrt_engine PRIVATE CARRT_VERSION="${PROJECT_VERSION}")
 set_target_properties(carrt_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)

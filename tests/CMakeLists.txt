@@ -4,7 +4,9 @@ include(GoogleTest)
 function(carrt_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE carrt::engine GTest::gtest_main carrt_warnings)
-  target_compile_options(${name} PRIVATE -Werror)
+  # GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics
+  # headers (reached through xsimd and Eigen) in native builds: keep them as warnings.
+  target_compile_options(${name} PRIVATE -Werror -Wno-error=maybe-uninitialized -Wno-error=uninitialized)
   target_compile_definitions(${name} PRIVATE
     CARRT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
     CARRT_CLI_PATH="$<TARGET_FILE:carrt>")
@@ -33,4 +35,52 @@ if(Python3_Interpreter_FOUND)
                    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                    -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_result.cmake)
+endif()
+
+# The installed package: cmake --install into a fresh prefix, then build and run
+# examples/ against it with find_package(carrt) (tests/install_and_consume.cmake).
+add_test(NAME install_and_consume
+         COMMAND ${CMAKE_COMMAND}
+                 -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_and_consume
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 -DBUILD_TYPE=$<IF:$<CONFIG:>,Release,$<CONFIG>>
+                 -DBINDIR=${CMAKE_INSTALL_BINDIR}
+                 -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+                 -DINCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR}
+                 -DDATADIR=${CMAKE_INSTALL_DATADIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
+set_tests_properties(install_and_consume PROPERTIES TIMEOUT 110)
+
+# Pictures: tools/render.py and `carrt render` on a 500-iteration plan of
+# scenarios/p1o-s2.json (tests/render_test.py), with a python3 that has matplotlib
+# and numpy (Debian's /usr/bin/python3 when the first python3 found lacks them).
+set(carrt_render_python "")
+foreach(py ${Python3_EXECUTABLE} /usr/bin/python3)
+  if(NOT carrt_render_python AND EXISTS "${py}")
+    execute_process(COMMAND "${py}" -c "import matplotlib, numpy"
+                    RESULT_VARIABLE carrt_mpl_rc OUTPUT_QUIET ERROR_QUIET)
+    if(carrt_mpl_rc EQUAL 0)
+      set(carrt_render_python "${py}")
+    endif()
+  endif()
+endforeach()
+if(carrt_render_python)
+  foreach(case plan png png-custom-size svg unsolved other-scenario path-3d missing-path malformed cli)
+    add_test(NAME render_${case}
+             COMMAND ${carrt_render_python} ${CMAKE_CURRENT_SOURCE_DIR}/render_test.py ${case}
+                     --carrt $<TARGET_FILE:carrt>
+                     --render ${PROJECT_SOURCE_DIR}/tools/render.py
+                     --source-dir ${PROJECT_SOURCE_DIR}
+                     --work-dir ${CMAKE_CURRENT_BINARY_DIR}/render)
+    if(case STREQUAL "plan")
+      set_tests_properties(render_${case} PROPERTIES FIXTURES_SETUP carrt_render_plan)
+    else()
+      set_tests_properties(render_${case} PROPERTIES FIXTURES_REQUIRED carrt_render_plan)
+    endif()
+  endforeach()
+else()
+  message(STATUS "carrt: rendering tests skipped (no python3 with matplotlib and numpy; "
+                 "apt-get install python3-matplotlib python3-numpy)")
 endif()

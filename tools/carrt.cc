@@ -1,14 +1,26 @@
-// The carrt command line: plan on a scenario, generate GP scenarios.
+// The carrt command line: plan on a scenario, generate GP scenarios, draw a plan.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "carrt/engine/api.hpp"
 #include "carrt/kernels/rng.hpp"
+
+extern "C" {
+extern char** environ;  // for posix_spawnp
+}
 
 namespace {
 
@@ -21,6 +33,9 @@ struct PlanOptions {
   unsigned threads = 0;
   std::string out;
   std::string dump_tree;
+  std::string trace_file;
+  std::uint64_t profile_every = 0;
+  bool no_profile = false;
   bool quiet = false;
   carrt::PlannerSettings settings;
 };
@@ -35,6 +50,18 @@ struct GenOptions {
   double resolution = 0.1;
   double half_size = 15.0;
   double height = 1.5;
+};
+
+struct RenderOptions {
+  std::string scenario;
+  std::string result;
+  std::string out;
+  std::string tree;
+  std::string title;
+  unsigned width = 0;   // pixels; 0: render.py's default
+  unsigned height = 0;  // pixels; 0: from the map's aspect ratio
+  bool has_tree = false;
+  bool has_title = false;
 };
 
 // The best cost known at each of a few deadlines, read off the anytime trace.
@@ -63,6 +90,9 @@ int run_plan(const PlanOptions& o) {
   s.seed = o.seed;
   s.threads = o.threads;
   s.record_tree = !o.dump_tree.empty();
+  s.profile = !o.no_profile;
+  s.profile_every = o.profile_every;
+  s.trace = !o.trace_file.empty();
   s.validate();
   const carrt::PlanResult r = carrt::plan(scenario, kind, s);
   const nlohmann::json j = carrt::result_to_json(r, scenario.name, kind, s);
@@ -70,6 +100,11 @@ int run_plan(const PlanOptions& o) {
     std::ofstream out(o.out);
     if (!out) throw carrt::InputError("--out: cannot write '" + o.out + "'");
     out << j.dump(1) << '\n';
+  }
+  if (!o.trace_file.empty()) {
+    std::ofstream out(o.trace_file);
+    if (!out) throw carrt::InputError("--trace: cannot write '" + o.trace_file + "'");
+    out << carrt::trace_to_json(r.phase_trace).dump() << '\n';
   }
   if (!o.dump_tree.empty()) {
     std::ofstream out(o.dump_tree);
@@ -154,6 +189,67 @@ int run_gen(const GenOptions& o) {
   return 0;
 }
 
+// tools/render.py: the source tree's copy (CARRT_RENDER_SCRIPT, fixed at compile
+// time) if it still exists, else the installed one next to the executable,
+// <exe dir>/../share/carrt/render.py. Empty when neither exists.
+std::filesystem::path find_render_script(const char* argv0) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+#ifdef CARRT_RENDER_SCRIPT
+  if (fs::is_regular_file(CARRT_RENDER_SCRIPT, ec)) return CARRT_RENDER_SCRIPT;
+#endif
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) exe = fs::absolute(argv0, ec);
+  const fs::path installed = (exe.parent_path() / ".." / "share" / "carrt" / "render.py").lexically_normal();
+  if (fs::is_regular_file(installed, ec)) return installed;
+  return {};
+}
+
+// Runs `python3 render.py ...` (or $CARRT_PYTHON) without a shell, so no argument
+// needs quoting, and returns its exit status: 0 written, 2 bad input, 3 matplotlib missing.
+int run_render(const RenderOptions& o, const char* argv0) {
+  const std::filesystem::path script = find_render_script(argv0);
+  if (script.empty()) {
+    std::fprintf(stderr, "carrt: error: cannot find render.py (neither %s nor <exe dir>/../share/carrt/render.py)\n",
+#ifdef CARRT_RENDER_SCRIPT
+                 CARRT_RENDER_SCRIPT
+#else
+                 "the source tree"
+#endif
+    );
+    return 1;
+  }
+  const char* env_python = std::getenv("CARRT_PYTHON");
+  const std::string python = env_python && *env_python ? env_python : "python3";
+  std::vector<std::string> args = {python, script.string(), o.scenario, o.result, "--out", o.out};
+  if (o.has_tree) args.insert(args.end(), {"--tree", o.tree});
+  if (o.has_title) args.insert(args.end(), {"--title", o.title});
+  if (o.width > 0) args.insert(args.end(), {"--width", std::to_string(o.width)});
+  if (o.height > 0) args.insert(args.end(), {"--height", std::to_string(o.height)});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ);
+  if (rc != 0) {
+    std::fprintf(stderr, "carrt: error: cannot run %s: %s\n", python.c_str(), std::strerror(rc));
+    return 1;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      std::fprintf(stderr, "carrt: error: waiting for %s: %s\n", python.c_str(), std::strerror(errno));
+      return 1;
+    }
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  std::fprintf(stderr, "carrt: error: %s %s was killed by signal %d\n", python.c_str(), script.c_str(),
+               WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -171,6 +267,12 @@ int main(int argc, char** argv) {
   plan->add_option("--threads", po.threads, "Worker threads for CE sample evaluation (0: all cores)");
   plan->add_option("--out", po.out, "Write the result JSON here");
   plan->add_flag("--quiet", po.quiet, "Print nothing on success");
+  plan->add_option("--trace", po.trace_file,
+                   "Write the phases as a Chrome trace-event JSON file (chrome://tracing, ui.perfetto.dev); "
+                   "bounded: the first 200 iterations, then at doubling strides");
+  plan->add_option("--profile-every", po.profile_every,
+                   "Add a cumulative profile snapshot every N iterations to the result (\"profile_samples\")");
+  plan->add_flag("--no-profile", po.no_profile, "Do not time the phases (the result then has no \"profile\")");
   plan->add_option("--dump-tree", po.dump_tree, "Write both trees (T and T_e) as JSON here, for `carrt render --tree`");
   plan->add_option("--range", po.settings.range, "Steering range rho")->capture_default_str();
   plan->add_option("--rewire-factor", po.settings.rewire_factor, "gamma / gamma* of Theorem 3")->capture_default_str();
@@ -194,6 +296,17 @@ int main(int argc, char** argv) {
   gen->add_option("--half-size", go.half_size, "The plane is [-h, h]^2")->capture_default_str();
   gen->add_option("--height", go.height, "Terrain: heights span [0, height]")->capture_default_str();
 
+  RenderOptions ro;
+  auto* render = app.add_subcommand("render", "Draw a plan (map, obstacles, path, trees) as PNG or SVG with tools/render.py");
+  render->add_option("scenario", ro.scenario, "Scenario JSON file")->required();
+  render->add_option("result", ro.result, "Result JSON of `carrt plan --out`")->required();
+  render->add_option("--out", ro.out, "Picture to write (.png or .svg)")->required();
+  auto* tree_opt = render->add_option("--tree", ro.tree, "Trees JSON of `carrt plan --dump-tree` (same run)");
+  auto* title_opt = render->add_option("--title", ro.title, "Heading line (default: scenario and planner)");
+  render->add_option("--width", ro.width, "PNG width in pixels (default 900)");
+  render->add_option("--height", ro.height, "PNG height in pixels (default: from the map's aspect ratio)");
+  render->footer("Runs python3 (or $CARRT_PYTHON) with matplotlib. Exit code 2: bad or mismatched input.");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -203,6 +316,11 @@ int main(int argc, char** argv) {
   try {
     if (*plan) return run_plan(po);
     if (*gen) return run_gen(go);
+    if (*render) {
+      ro.has_tree = tree_opt->count() > 0;
+      ro.has_title = title_opt->count() > 0;
+      return run_render(ro, argv[0]);
+    }
   } catch (const carrt::InputError& e) {
     std::fprintf(stderr, "carrt: error: %s\n", e.what());
     return 2;

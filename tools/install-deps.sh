@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build git
   libeigen3-dev libtbb-dev libnanoflann-dev libxsimd-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
-  python3
+  python3 python3-matplotlib python3-numpy
 )
 [ "$#" -gt 0 ] && packages+=("$@")
 

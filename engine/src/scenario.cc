@@ -264,6 +264,9 @@ void PlaneScenario::validate() const {
   if (!(robot.speed > 0)) fail_field("robot.speed", "must be > 0");
   if (!(robot.dt > 0)) fail_field("robot.dt", "must be > 0");
   if (!map) fail_field("cost.map", "missing");
+  if (map->rows < 2 || map->cols < 2 || map->values.size() != map->rows * map->cols)
+    fail_field("cost.map", "needs at least 2 rows and 2 columns of values");
+  if (!(map->xmin < map->xmax) || !(map->ymin < map->ymax)) fail_field("cost.map.bounds", "min must be < max");
   for (double v : map->values)
     if (!std::isfinite(v)) fail_field("cost.map", "holds a NaN or infinite value");
   if (cost_type == CostType::Integral)

@@ -19,8 +19,16 @@ namespace carrt {
 /// Plans on the scenario with the named planner. Throws InputError for invalid
 /// settings. Deterministic for a fixed seed and thread count when the iteration
 /// limit (not the clock) ends the solve.
+/// Also throws InputError when scenario.validate() fails. Blocks for at most
+/// about settings.time_limit_s seconds (the last iteration may overrun slightly).
+/// Thread-safe: the scenario is only read and each call builds its own Planner,
+/// so concurrent calls (on the same scenario too) are fine; each call evaluates
+/// CE samples on its own task arena of settings.threads workers (0 = all cores).
+/// Cost: about O(n log n) for n iterations, plus the CE samples (N_t * N_iter
+/// polylines or rollouts per long extension).
 PlanResult plan(const PlaneScenario& scenario, PlannerKind kind, const PlannerSettings& settings);
 
+/// The verdict of check_path: validity, the reason when invalid, and the cost.
 struct PathCheck {
   bool valid = false;
   std::string problem;  // why not, when !valid
@@ -29,16 +37,26 @@ struct PathCheck {
 
 /// Validity (bounds, obstacles, start, goal) and the exact cost of a polyline
 /// under the scenario's cost definition.
+/// `path` holds [x, y] points in metres, from the start (within 1e-9) to a point
+/// inside the goal disc; a point that is not 2-D makes it invalid. Never throws
+/// for a bad path (the reason goes into PathCheck::problem). Thread-safe (reads
+/// the scenario only); O(points x obstacles + grid cells crossed).
 PathCheck check_path(const PlaneScenario& scenario, const std::vector<std::vector<double>>& path);
 
-/// The result document of `carrt plan` (docs/scenario-format.md).
+/// The result document of `carrt plan` (docs/scenario-format.md): version,
+/// scenario name, planner, seed, budget, solved, cost (null when unsolved), path,
+/// trace and stats. Thread-safe (pure); O(path + trace).
 nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_name,
                               PlannerKind kind, const PlannerSettings& settings);
 
 /// {"dim", "vertices": [[...], ...], "parent": [...] (-1 for the root), "in_T": [...]}
+/// (in_T: 1 for vertices of T, 0 for T_e only), the file of `carrt plan --dump-tree`
+/// that `carrt render --tree` draws. Thread-safe (pure); O(|V_e|).
 nlohmann::json tree_to_json(const TreeDump& t);
 
-/// Library version, "MAJOR.MINOR.PATCH".
+/// Library version, "MAJOR.MINOR.PATCH" (project(carrt VERSION ...) in the top
+/// CMakeLists.txt, the same as the CMake package's carrt_VERSION). Static storage;
+/// thread-safe.
 const char* version();
 
 }  // namespace carrt

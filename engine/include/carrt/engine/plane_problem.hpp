@@ -76,7 +76,11 @@ struct MechanicalWorkObjective : AdditiveCost {
                                          height->sample(x1, y1) - height->sample(x0, y0));
   }
   kernels::WorkStepCost rollout_model() const { return {height.get(), params}; }
-  kernels::WorkPolylineCost polyline_model() const { return {height.get(), params, params.max_step}; }
+  /// CE waypoint ranking with steps of one grid cell: ten times cheaper than the
+  /// 1 cm steps of the edge costs, and the ranking only has to order samples.
+  kernels::WorkPolylineCost polyline_model() const {
+    return {height.get(), params, std::min(height->hx(), height->hy())};
+  }
 };
 
 /// A planar problem with objective O. Threading: immutable, safe to share.

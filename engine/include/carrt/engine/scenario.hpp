@@ -13,39 +13,52 @@
 
 namespace carrt {
 
+/// The cost definition (docs/scenario-format.md): Integral is problem P1,
+/// J = integral of C ds + epsilon * length over a cost map; MechanicalWork is P2,
+/// the positive mechanical work (joules) of eqs. 6-8 over a height map.
 enum class CostType { Integral, MechanicalWork };
 
 /// A 2-D planning problem as data: the plane, start, goal disk, obstacles, the
 /// robot's motion model and the cost definition. Everything the planners need
 /// can be built from it; `validate()` enforces the contract. Threading:
 /// immutable once built; the map is shared and read-only.
+/// Units: metres, seconds, radians; the map is a cost per metre (Integral) or a
+/// height in metres (MechanicalWork), edge-clamped outside its own bounds.
 struct PlaneScenario {
-  std::string name = "unnamed";
-  double lo[2] = {0, 0};
+  std::string name = "unnamed";           // copied to the result's "scenario"
+  double lo[2] = {0, 0};                  // space bounds: [lo[0], hi[0]] x [lo[1], hi[1]]
   double hi[2] = {1, 1};
-  std::array<double, 2> start{};
-  std::array<double, 2> goal_center{};
+  std::array<double, 2> start{};          // inside the bounds, outside every obstacle
+  std::array<double, 2> goal_center{};    // goal disc ||p - goal_center|| <= goal_radius
   double goal_radius = 1.0;
-  spatial::Obstacles2 obstacles;
-  kernels::UnicycleParams robot;
+  spatial::Obstacles2 obstacles;          // closed boxes and discs
+  kernels::UnicycleParams robot;          // speed (m/s) and dt (s) of the CARRT*(M) rollouts
   CostType cost_type = CostType::Integral;
-  double epsilon = 0.01;
+  double epsilon = 0.01;                  // length regulariser, cost per metre
   kernels::MechanicalWorkParams work;           // used when cost_type == MechanicalWork
   std::shared_ptr<const kernels::Grid2> map;    // cost map or height map
 
   /// Throws InputError naming the problem (bounds, start/goal placement, map values).
+  /// O(obstacles + map cells); thread-safe (const).
   void validate() const;
 };
 
 /// Reads and validates a scenario file; grid files are resolved relative to it.
 /// Throws InputError on any problem, naming the file and field.
+/// Thread-safe (no shared state); O(file size), plus O(R^3 + C^3 + R C (R + C))
+/// for a "gp" map of R x C grid points.
 PlaneScenario load_scenario(const std::filesystem::path& file);
 
 /// Builds a scenario from parsed JSON (base_dir resolves relative grid paths).
+/// Same checks and errors as load_scenario, without the file-name prefix.
 PlaneScenario scenario_from_json(const nlohmann::json& j, const std::filesystem::path& base_dir);
 
 /// Reads a CSV grid: rows of equal length, finite numbers only. Throws InputError.
+/// Row 0 is y = bounds[1][0] (docs/scenario-format.md, "Grid CSV convention").
+/// Thread-safe; O(file size).
 kernels::Grid2 read_grid_csv(const std::filesystem::path& file, const double bounds[2][2]);
+/// Writes `grid` in the same convention, 6 significant digits per value. Throws
+/// InputError when the file cannot be written. O(rows x cols).
 void write_grid_csv(const std::filesystem::path& file, const kernels::Grid2& grid);
 
 /// A smooth random field from a Gaussian process with a squared-exponential

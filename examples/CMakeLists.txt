@@ -1,0 +1,12 @@
+# A standalone project that uses an installed carrt through its CMake package:
+#   cmake --install build --prefix /opt/carrt
+#   cmake -S examples -B build-examples -DCMAKE_PREFIX_PATH=/opt/carrt
+#   cmake --build build-examples && build-examples/in_memory_costmap
+cmake_minimum_required(VERSION 3.22)
+project(carrt_examples LANGUAGES CXX)
+
+find_package(carrt REQUIRED)
+message(STATUS "carrt ${carrt_VERSION}: ${carrt_DIR}")
+
+add_executable(in_memory_costmap in_memory_costmap.cc)
+target_link_libraries(in_memory_costmap PRIVATE carrt::engine)
