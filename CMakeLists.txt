@@ -11,6 +11,7 @@ endif()
 option(CARRT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CARRT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(CARRT_NATIVE "Compile the hot libraries with -march=native" OFF)
+option(CARRT_PROFILING "Compile in the per-phase profiler (switched on per solve)" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)

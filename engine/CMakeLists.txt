@@ -1,5 +1,6 @@
 add_library(carrt_engine
   src/api.cc
+  src/reference.cc
   src/scenario.cc
   src/settings.cc
   src/profile.cc
@@ -10,4 +11,7 @@ target_include_directories(carrt_engine PUBLIC
 target_link_libraries(carrt_engine PUBLIC carrt::spatial carrt::kernels nlohmann_json::nlohmann_json
                                           TBB::tbb PRIVATE $<BUILD_INTERFACE:carrt_warnings>)
 target_compile_definitions(carrt_engine PRIVATE CARRT_VERSION="${PROJECT_VERSION}")
+if(NOT CARRT_PROFILING)
+  target_compile_definitions(carrt_engine PUBLIC CARRT_NO_PROFILING)
+endif()
 set_target_properties(carrt_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)

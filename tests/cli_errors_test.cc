@@ -494,3 +494,28 @@ TEST_F(CliErrors, UnknownObstacleFieldIsRejected) {
 TEST_F(CliErrors, UnknownMapFieldIsRejected) {
   expect_scenario_error([](json& s) { s["cost"]["map"]["fiel"] = "x.csv"; }, {"'cost.map.fiel'", "unknown field"});
 }
+
+// ---- carrt reference ----
+
+TEST_F(CliErrors, ReferenceWritesAResultThatBeatsOrMatchesPlanning) {
+  const std::string scenario = quoted(std::string(CARRT_SCENARIO_DIR) + "/p1o-s2.json");
+  const RunResult r = run("reference " + scenario + " --out " + quoted((dir_ / "ref.json").string()));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("c_ref"), std::string::npos);
+  const json ref = json::parse(read_text(dir_ / "ref.json"));
+  ASSERT_TRUE(ref.at("solved").get<bool>());
+  const RunResult p = run("plan " + scenario + " --planner rrtstar --iterations 3000 --out " +
+                          quoted((dir_ / "r.json").string()));
+  ASSERT_EQ(p.code, 0) << p.output;
+  const json plan = json::parse(read_text(dir_ / "r.json"));
+  // c_ref is near-optimal: a short planning run does not beat it.
+  EXPECT_LE(ref.at("cost").get<double>(), plan.at("cost").get<double>());
+  EXPECT_GT(ref.at("path").size(), 1u);
+}
+
+TEST_F(CliErrors, ReferenceRejectsBadSettings) {
+  const std::string scenario = quoted(std::string(CARRT_SCENARIO_DIR) + "/p1o-s2.json");
+  expect_error(run("reference " + scenario + " --neighbourhood 7"), {"neighbourhood"});
+  expect_error(run("reference " + scenario + " --spacing -1"), {"spacing"});
+  expect_error(run("reference " + quoted((dir_ / "missing.json").string())), {"cannot be read"});
+}

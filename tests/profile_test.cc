@@ -27,6 +27,7 @@ PlannerSettings settings(PlannerKind, std::uint64_t iterations) {
   s.max_iterations = iterations;
   s.seed = 4;
   s.threads = 2;
+  s.profile = true;
   return s;
 }
 
@@ -39,6 +40,7 @@ TEST_P(ProfileConsistency, CountsMatchStatsAndTimesFitTheWallTime) {
   st.profile_every = 500;
   const PlanResult r = plan(scene(), GetParam(), st);
   const Profile& p = r.profile;
+  if (!kProfilingCompiledIn) GTEST_SKIP() << "built with -DCARRT_PROFILING=OFF";
   ASSERT_TRUE(p.enabled);
   EXPECT_EQ(at(p, Phase::Sample).calls, r.stats.iterations);
   EXPECT_EQ(at(p, Phase::Nearest).calls, r.stats.iterations);
@@ -88,6 +90,7 @@ TEST(Profile, CanBeSwitchedOffWithoutChangingTheResult) {
   off.profile = false;
   const auto a = plan(scene(), PlannerKind::CarrtW, on);
   const auto b = plan(scene(), PlannerKind::CarrtW, off);
+  if (!kProfilingCompiledIn) GTEST_SKIP() << "built with -DCARRT_PROFILING=OFF";
   EXPECT_FALSE(b.profile.enabled);
   EXPECT_EQ(b.profile.total_time_s(), 0.0);
   EXPECT_EQ(a.path, b.path);
@@ -99,6 +102,7 @@ TEST(Profile, CanBeSwitchedOffWithoutChangingTheResult) {
 }
 
 TEST(Trace, IsValidTraceEventJsonWithNestedBeginEndPairs) {
+  if (!kProfilingCompiledIn) GTEST_SKIP() << "built with -DCARRT_PROFILING=OFF";
   auto st = settings(PlannerKind::CarrtM, 1500);
   st.trace = true;
   st.trace_full_iterations = 100;

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "carrt/engine/api.hpp"
+#include "carrt/engine/reference.hpp"
 #include "carrt/kernels/rng.hpp"
 
 extern "C" {
@@ -35,7 +36,7 @@ struct PlanOptions {
   std::string dump_tree;
   std::string trace_file;
   std::uint64_t profile_every = 0;
-  bool no_profile = false;
+  bool profile = false;
   bool quiet = false;
   carrt::PlannerSettings settings;
 };
@@ -51,6 +52,46 @@ struct GenOptions {
   double half_size = 15.0;
   double height = 1.5;
 };
+
+struct ReferenceOptions {
+  std::string scenario;
+  std::string out;
+  carrt::ReferenceSettings settings;
+};
+
+// The near-optimal reference cost c_ref and its path.
+int run_reference(const ReferenceOptions& o) {
+  const carrt::PlaneScenario scenario = carrt::load_scenario(o.scenario);
+  o.settings.validate();
+  const carrt::ReferenceResult r = carrt::reference_solve(scenario, o.settings);
+  const bool solved = std::isfinite(r.cost);
+  nlohmann::json j;
+  j["carrt_version"] = carrt::version();
+  j["scenario"] = scenario.name;
+  j["solver"] = "reference";
+  j["solved"] = solved;
+  j["cost"] = solved ? nlohmann::json(r.cost) : nlohmann::json(nullptr);
+  j["lattice_cost"] = std::isfinite(r.lattice_cost) ? nlohmann::json(r.lattice_cost) : nlohmann::json(nullptr);
+  j["lattice_nodes"] = r.lattice_nodes;
+  j["neighbourhood"] = o.settings.neighbourhood;
+  j["spacing"] = o.settings.spacing;
+  j["time_s"] = r.time_s;
+  j["path"] = r.path;
+  j["trace"] = nlohmann::json::array();
+  if (solved) j["trace"].push_back({{"t", r.time_s}, {"iterations", 0}, {"cost", r.cost}});
+  if (!o.out.empty()) {
+    std::ofstream out(o.out);
+    if (!out) throw carrt::InputError("--out: cannot write '" + o.out + "'");
+    out << j.dump(1) << '\n';
+  }
+  if (solved) {
+    std::printf("%s: c_ref %.6f (lattice %.6f, %zu nodes, %.2f s)\n", scenario.name.c_str(), r.cost, r.lattice_cost,
+                r.lattice_nodes, r.time_s);
+  } else {
+    std::printf("%s: the goal is unreachable on the lattice (%.2f s)\n", scenario.name.c_str(), r.time_s);
+  }
+  return 0;
+}
 
 struct RenderOptions {
   std::string scenario;
@@ -90,7 +131,7 @@ int run_plan(const PlanOptions& o) {
   s.seed = o.seed;
   s.threads = o.threads;
   s.record_tree = !o.dump_tree.empty();
-  s.profile = !o.no_profile;
+  s.profile = o.profile || o.profile_every > 0 || !o.trace_file.empty();
   s.profile_every = o.profile_every;
   s.trace = !o.trace_file.empty();
   s.validate();
@@ -272,7 +313,7 @@ int main(int argc, char** argv) {
                    "bounded: the first 200 iterations, then at doubling strides");
   plan->add_option("--profile-every", po.profile_every,
                    "Add a cumulative profile snapshot every N iterations to the result (\"profile_samples\")");
-  plan->add_flag("--no-profile", po.no_profile, "Do not time the phases (the result then has no \"profile\")");
+  plan->add_flag("--profile", po.profile, "Time the phases: per-phase time, calls and items under \"profile\" in the result");
   plan->add_option("--dump-tree", po.dump_tree, "Write both trees (T and T_e) as JSON here, for `carrt render --tree`");
   plan->add_option("--range", po.settings.range, "Steering range rho")->capture_default_str();
   plan->add_option("--rewire-factor", po.settings.rewire_factor, "gamma / gamma* of Theorem 3")->capture_default_str();
@@ -285,6 +326,17 @@ int main(int argc, char** argv) {
   plan->add_option("--ce-elite-near", po.settings.ce_elite_near, "eta_a: fraction kept by terminal distance")->capture_default_str();
 
   GenOptions go;
+  ReferenceOptions refo;
+  auto* reference = app.add_subcommand("reference",
+                                       "Near-optimal reference cost c_ref of a scenario: Dijkstra on a lattice with "
+                                       "exact edge costs, then local refinement of the path");
+  reference->add_option("scenario", refo.scenario, "Scenario JSON file")->required();
+  reference->add_option("--out", refo.out, "Write the reference result (path, cost) as JSON here");
+  reference->add_option("--spacing", refo.settings.spacing, "Lattice spacing (0: the map's grid spacing)")->capture_default_str();
+  reference->add_option("--neighbourhood", refo.settings.neighbourhood, "Lattice moves: 8, 16 or 32")->capture_default_str();
+  reference->add_option("--refine-rounds", refo.settings.refine_rounds, "Refinement rounds (0: lattice path only)")->capture_default_str();
+  reference->add_option("--threads", refo.settings.threads, "Worker threads (0: all cores; the result does not depend on it)");
+
   auto* gen = app.add_subcommand("gen", "Write a Gaussian-process scenario (grid CSV + JSON) from a seed");
   gen->add_option("--seed", go.seed, "Random seed of the map, start, goal and obstacles")->capture_default_str();
   gen->add_option("--name", go.name, "Scenario name (file stem)")->required();
@@ -316,6 +368,7 @@ int main(int argc, char** argv) {
   try {
     if (*plan) return run_plan(po);
     if (*gen) return run_gen(go);
+    if (*reference) return run_reference(refo);
     if (*render) {
       ro.has_tree = tree_opt->count() > 0;
       ro.has_title = title_opt->count() > 0;

@@ -11,6 +11,12 @@
 
 namespace carrt {
 
+#ifdef CARRT_NO_PROFILING
+inline constexpr bool kProfilingCompiledIn = false;
+#else
+inline constexpr bool kProfilingCompiledIn = true;
+#endif
+
 enum class Phase : std::uint8_t {
   Sample,          // Sample(X_free), items = attempts
   Nearest,         // Nearest_Neighbor(T, x_rand)
@@ -91,12 +97,12 @@ class PhaseProfiler {
 
   void start(bool enabled, Clock::time_point t0, std::size_t worker_tracks) {
     profile = Profile{};
-    profile.enabled = enabled;
+    profile.enabled = enabled && kProfilingCompiledIn;
     t0_ = t0;
     depth_ = 0;
     trace.tracks.assign(worker_tracks + 1, {});
   }
-  bool enabled() const { return profile.enabled; }
+  bool enabled() const { return kProfilingCompiledIn && profile.enabled; }
   bool tracing() const { return tracing_now_; }
   void set_tracing(bool on) {
     tracing_now_ = on && profile.enabled;
@@ -104,7 +110,7 @@ class PhaseProfiler {
   }
 
   void enter(Phase p, std::uint64_t items) {
-    if (!profile.enabled) return;
+    if (!enabled()) return;
     const auto now = Clock::now();
     if (depth_ > 0) at(stack_[depth_ - 1]).time_s += seconds(now - mark_);
     stack_[depth_++] = p;
@@ -114,7 +120,7 @@ class PhaseProfiler {
     if (tracing_now_) trace.tracks[0].push_back({p, 'B', micros(now)});
   }
   void leave() {
-    if (!profile.enabled) return;
+    if (!enabled()) return;
     const auto now = Clock::now();
     const Phase p = stack_[--depth_];
     at(p).time_s += seconds(now - mark_);
@@ -122,7 +128,7 @@ class PhaseProfiler {
     if (tracing_now_) trace.tracks[0].push_back({p, 'E', micros(now)});
   }
   void add_items(Phase p, std::uint64_t n) {
-    if (profile.enabled) at(p).items += n;
+    if (enabled()) at(p).items += n;
   }
   /// A begin/end event on a worker's own track (only while tracing).
   void worker_event(std::size_t slot, Phase p, char kind) {

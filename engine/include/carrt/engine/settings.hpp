@@ -33,7 +33,10 @@ struct PlannerSettings {
   std::uint64_t seed = 1;
   unsigned threads = 0;  // CE sample evaluation; 0 = all cores
   bool record_tree = false;  // copy both trees into PlanResult::tree
-  bool profile = true;                 // per-phase time / calls / items in PlanResult::profile
+  // Per-phase time / calls / items in PlanResult::profile. Off by default: its clock
+  // reads cost 3-5 % of a CARRT* solve and ~20 % of RRT's tiny iterations
+  // (docs/performance.md); build with -DCARRT_PROFILING=OFF to compile it out.
+  bool profile = false;
   std::uint64_t profile_every = 0;     // > 0: a cumulative snapshot every this many iterations
   bool trace = false;                  // record phase begin/end events (bounded, see docs)
   std::uint64_t trace_full_iterations = 200;  // traced in full; later ones at doubling strides
