@@ -55,6 +55,13 @@ double line_integral_exact(const Grid2& map, const double a[2], const double b[2
 
 void line_integral_exact_batch(const Grid2& map, const double* ax, const double* ay, const double* bx,
                                const double* by, std::size_t n, double* out) {
+  if constexpr (!simd::kGathersPay) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a[2] = {ax[i], ay[i]}, b[2] = {bx[i], by[i]};
+      out[i] = line_integral_exact(map, a, b);
+    }
+    return;
+  }
   using simd::Batch;
   using simd::kLanes;
   constexpr double kInf = std::numeric_limits<double>::infinity();

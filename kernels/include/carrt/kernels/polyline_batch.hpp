@@ -82,6 +82,10 @@ double polyline_cost(const Model& model, const double* pts, std::size_t n) {
 template <class Model>
 void polyline_costs_batch(const Model& model, const double* const* pts, std::size_t count, std::size_t n,
                           double* out) {
+  if constexpr (!simd::kGathersPay) {
+    for (std::size_t l = 0; l < count; ++l) out[l] = polyline_cost(model, pts[l], n);
+    return;
+  }
   using simd::Batch;
   using simd::kLanes;
   alignas(64) std::array<double, kLanes> ax{}, ay{}, bx{}, by{}, len{}, steps{};

@@ -12,6 +12,11 @@ using Batch = xsimd::batch<double>;
 using Mask = Batch::batch_bool_type;
 using Index = xsimd::batch<std::int64_t>;
 inline constexpr std::size_t kLanes = Batch::size;
+/// Whether lanes pay off for gather-bound kernels (bilinear lookups): AVX2 and
+/// wider have hardware gathers; the x86-64 baseline (SSE2, 2 lanes) emulates
+/// gathers and 64-bit index arithmetic, which measured slower than scalar code
+/// (docs/performance.md), so such kernels fall back to their scalar form there.
+inline constexpr bool kGathersPay = kLanes >= 4;
 
 // ---- scalar overloads ----
 inline double select(bool m, double a, double b) { return m ? a : b; }
