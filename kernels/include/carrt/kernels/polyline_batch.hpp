@@ -42,16 +42,13 @@ struct WorkPolylineCost {
   template <class T, class M>
   T segment(T ax, T ay, T bx, T by, T len, T steps, double max_k, M active) const {
     using namespace simd;
-    const double mg = params.mass * MechanicalWorkParams::kGravity;
     const T dx = bx - ax, dy = by - ay, ds = len / steps;
     T h0 = bilinear(*height, ax, ay), sum(0.0);
     for (double k = 1; k <= max_k; k += 1.0) {
       const auto on = active & (T(k) <= steps);
       const T t = T(k) / steps;
       const T h1 = bilinear(*height, ax + t * dx, ay + t * dy);
-      const T dh = h1 - h0;
-      const T de = dh * mg + ds * (params.mu * mg) + vsqrt(dh * dh + ds * ds) * params.drag_force();
-      sum = sum + select(on, vmax(de, T(0.0)) + ds * params.epsilon, T(0.0));
+      sum = sum + select(on, mechanical_work_step(params, ds, h1 - h0), T(0.0));
       h0 = h1;
     }
     return sum;

@@ -43,10 +43,8 @@ struct WorkStepCost {
   T step(T& carry, T x1, T y1, double ds) const {
     const T h1 = bilinear(*height, x1, y1);
     const T dh = h1 - carry;
-    const double mg = params.mass * MechanicalWorkParams::kGravity;
-    const T de = dh * mg + (params.mu * mg * ds) + simd::vsqrt(dh * dh + ds * ds) * params.drag_force();
     carry = h1;
-    return simd::vmax(de, T(0.0)) + params.epsilon * ds;
+    return mechanical_work_step(params, ds, dh);
   }
 };
 

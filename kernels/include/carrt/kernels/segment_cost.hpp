@@ -5,6 +5,7 @@
 #include <cstddef>
 
 #include "carrt/kernels/grid.hpp"
+#include "carrt/kernels/simd.hpp"
 
 namespace carrt::kernels {
 
@@ -49,12 +50,15 @@ double mechanical_work_segment(const Grid2& height, const MechanicalWorkParams& 
                                const double a[2], const double b[2]);
 
 /// One step of the mechanical-work criterion with horizontal length ds and
-/// height change dh (shared by the segment kernel and the unicycle rollouts).
-inline double mechanical_work_step(const MechanicalWorkParams& p, double ds, double dh) {
+/// height change dh: max(0, m g dh + mu m g ds + F_drag sqrt(ds^2 + dh^2)) + eps ds.
+/// The one definition shared by the segment kernel, the rollouts and the CE
+/// polylines; T = double or simd::Batch (one step per lane), ds = D is scalar or T.
+template <class T, class D>
+T mechanical_work_step(const MechanicalWorkParams& p, D ds, T dh) {
+  using namespace simd;
   const double mg = p.mass * MechanicalWorkParams::kGravity;
-  const double ds3 = std::sqrt(ds * ds + dh * dh);
-  const double de = mg * dh + p.mu * mg * ds + p.drag_force() * ds3;
-  return (de > 0 ? de : 0.0) + p.epsilon * ds;
+  const T de = dh * mg + ds * (p.mu * mg) + vsqrt(dh * dh + ds * ds) * p.drag_force();
+  return vmax(de, T(0.0)) + ds * p.epsilon;
 }
 
 }  // namespace carrt::kernels
