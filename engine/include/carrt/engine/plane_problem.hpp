@@ -35,13 +35,19 @@ struct IntegralObjective : AdditiveCost {
   }
   /// Exact costs of the segments from[i] -> to, several per SIMD batch.
   void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to, double* out) const {
-    std::vector<double> ax(n), ay(n), bx(n, to[0]), by(n, to[1]);
-    for (std::size_t i = 0; i < n; ++i) {
-      ax[i] = (*from[i])[0];
-      ay[i] = (*from[i])[1];
+    constexpr std::size_t kChunk = 64;  // stack buffers: no allocation per Choose_Parent
+    std::array<double, kChunk> ax, ay, bx, by;
+    bx.fill(to[0]);
+    by.fill(to[1]);
+    for (std::size_t base = 0; base < n; base += kChunk) {
+      const std::size_t c = std::min(kChunk, n - base);
+      for (std::size_t i = 0; i < c; ++i) {
+        ax[i] = (*from[base + i])[0];
+        ay[i] = (*from[base + i])[1];
+      }
+      kernels::line_integral_exact_batch(*map, ax.data(), ay.data(), bx.data(), by.data(), c, out + base);
+      for (std::size_t i = 0; i < c; ++i) out[base + i] += epsilon * std::hypot(to[0] - ax[i], to[1] - ay[i]);
     }
-    kernels::line_integral_exact_batch(*map, ax.data(), ay.data(), bx.data(), by.data(), n, out);
-    for (std::size_t i = 0; i < n; ++i) out[i] += epsilon * std::hypot(to[0] - ax[i], to[1] - ay[i]);
   }
   /// Cost of one rollout step (trapezoid rule), used only to rank CE samples.
   double step_cost(double x0, double y0, double x1, double y1) const {

@@ -320,15 +320,17 @@ class Planner {
       for (const auto u : near_)
         if (u != nearest) from_.push_back(u);
     }
-    auto edge_scope = prof_.scope(Phase::EdgeCost, from_.size());
     // All edge costs of this step in one call, so the objective can batch them.
     edges_.resize(from_.size());
-    if constexpr (requires { problem_.objective.motion_costs_to(nullptr, std::size_t{}, x_new, nullptr); }) {
-      from_pos_.resize(from_.size());
-      for (std::size_t i = 0; i < from_.size(); ++i) from_pos_[i] = &tree_.pos[from_[i]];
-      problem_.objective.motion_costs_to(from_pos_.data(), from_.size(), x_new, edges_.data());
-    } else {
-      for (std::size_t i = 0; i < from_.size(); ++i) edges_[i] = edge_cost(tree_.pos[from_[i]], x_new);
+    {
+      auto edge_scope = prof_.scope(Phase::EdgeCost, from_.size());
+      if constexpr (requires { problem_.objective.motion_costs_to(nullptr, std::size_t{}, x_new, nullptr); }) {
+        from_pos_.resize(from_.size());
+        for (std::size_t i = 0; i < from_.size(); ++i) from_pos_[i] = &tree_.pos[from_[i]];
+        problem_.objective.motion_costs_to(from_pos_.data(), from_.size(), x_new, edges_.data());
+      } else {
+        for (std::size_t i = 0; i < from_.size(); ++i) edges_[i] = edge_cost(tree_.pos[from_[i]], x_new);
+      }
     }
     for (std::size_t i = 0; i < from_.size(); ++i)
       cand_.push_back({from_[i], edges_[i], tree_.cost[from_[i]] + edges_[i], -1});
