@@ -348,6 +348,9 @@ class Planner {
       Candidate& c = cand_[i];
       double e = c.edge;
       if constexpr (!Problem::Objective::kSymmetric) {
+        // The heuristic is a lower bound of the edge cost: most near vertices are
+        // not dearer than x_new by even that much, and need no exact integration.
+        if (!(tree_.cost[v] + problem_.objective.heuristic(x_new, tree_.pos[c.v]).value < tree_.cost[c.v])) continue;
         auto scope = prof_.scope(Phase::EdgeCost, 1);
         e = edge_cost(x_new, tree_.pos[c.v]);
       }
