@@ -283,16 +283,7 @@ class Planner {
     std::size_t chosen;
     {
       auto scope = prof_.scope(Phase::ChooseParent);
-      choose_parent(nearest, x_new);
-      chosen = cand_.size();
-      for (std::size_t i = 0; i < cand_.size(); ++i) {
-        Candidate& c = cand_[order_[i]];
-        c.valid = collision_free(tree_.pos[c.v], x_new) ? 1 : 0;
-        if (c.valid) {
-          chosen = order_[i];
-          break;
-        }
-      }
+      chosen = choose_parent(nearest, x_new);
     }
     if (chosen == cand_.size()) return kNoVertex;
     const Candidate parent = cand_[chosen];
@@ -305,11 +296,10 @@ class Planner {
     return v;
   }
 
-  /// Choose_Parent (Algorithm 5): fills cand_ with x_nearest and the near
-  /// vertices, and order_ with their indices by increasing cost-to-come
-  /// through them; connect() takes the first collision-free one (checking
-  /// collisions lazily, cheapest first, gives the same parent as checking all).
-  void choose_parent(std::uint32_t nearest, const State& x_new) {
+  /// Choose_Parent (Algorithm 5): the index in cand_ of the cheapest
+  /// collision-free parent of x_new among x_nearest and Near(T_e, x_new), or
+  /// cand_.size() if there is none. cand_ keeps every candidate for rewiring.
+  std::size_t choose_parent(std::uint32_t nearest, const State& x_new) {
     cand_.clear();
     from_.clear();
     from_.push_back(nearest);
@@ -320,7 +310,17 @@ class Planner {
       for (const auto u : near_)
         if (u != nearest) from_.push_back(u);
     }
-    // All edge costs of this step in one call, so the objective can batch them.
+    if constexpr (Problem::Objective::kSymmetric) {
+      return choose_parent_all_edges(x_new);
+    } else {
+      return choose_parent_bounded(x_new);
+    }
+  }
+
+  /// All edge costs in one call (the objective batches them), then collision
+  /// checks lazily in increasing cost-to-come order: the first free one is the
+  /// cheapest free one. Rewiring reuses these edge costs (the cost is symmetric).
+  std::size_t choose_parent_all_edges(const State& x_new) {
     edges_.resize(from_.size());
     {
       auto edge_scope = prof_.scope(Phase::EdgeCost, from_.size());
@@ -334,6 +334,45 @@ class Planner {
     }
     for (std::size_t i = 0; i < from_.size(); ++i)
       cand_.push_back({from_[i], edges_[i], tree_.cost[from_[i]] + edges_[i], -1});
+    sort_candidates();
+    for (const std::size_t i : order_) {
+      Candidate& c = cand_[i];
+      c.valid = collision_free(tree_.pos[c.v], x_new) ? 1 : 0;
+      if (c.valid) return i;
+    }
+    return cand_.size();
+  }
+
+  /// For a direction-dependent cost (mechanical work): candidates in increasing
+  /// order of Cost(u) + heuristic(u, x_new), a lower bound of their cost-to-come
+  /// through u; the exact edge is integrated only while that bound can still beat
+  /// the best free candidate found, so the result equals the exhaustive minimum.
+  std::size_t choose_parent_bounded(const State& x_new) {
+    for (const auto u : from_)
+      cand_.push_back({u, kInf, tree_.cost[u] + problem_.objective.heuristic(tree_.pos[u], x_new).value, -1});
+    sort_candidates();
+    std::size_t best = cand_.size();
+    double best_total = kInf;
+    for (const std::size_t i : order_) {
+      Candidate& c = cand_[i];
+      if (!(c.total < best_total)) break;
+      {
+        auto edge_scope = prof_.scope(Phase::EdgeCost, 1);
+        c.edge = edge_cost(tree_.pos[c.v], x_new);
+      }
+      const double total = tree_.cost[c.v] + c.edge;
+      if (!(total < best_total)) continue;
+      c.valid = collision_free(tree_.pos[c.v], x_new) ? 1 : 0;
+      if (c.valid) {
+        best = i;
+        best_total = total;
+      }
+    }
+    if (best < cand_.size()) cand_[best].total = best_total;
+    return best;
+  }
+
+  void sort_candidates() {
     order_.resize(cand_.size());
     for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
     std::stable_sort(order_.begin(), order_.end(),
