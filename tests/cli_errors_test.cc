@@ -2,6 +2,8 @@
 // that names it (field path, file, or option); an unsolvable but valid problem
 // is not an error. Each test works in its own temporary directory.
 #include <gtest/gtest.h>
+
+#include "test_support.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -61,20 +63,8 @@ json base_scenario() {
 
 const char* const flat_csv = "1,1,1\n1,1,1\n1,1,1\n";
 
-class CliErrors : public ::testing::Test {
+class CliErrors : public carrt::test::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("carrt_cli_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-            std::to_string(static_cast<long long>(::getpid())));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
 
   // Runs the CLI with the given (already quoted where needed) argument string.
   RunResult run(const std::string& args) const {
@@ -120,7 +110,6 @@ class CliErrors : public ::testing::Test {
     expect_error(plan(base_scenario(), csv), needles);
   }
 
-  fs::path dir_;
 };
 
 // ---- the baseline is valid, so every failure below is caused by its one edit ----

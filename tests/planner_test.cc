@@ -110,10 +110,8 @@ INSTANTIATE_TEST_SUITE_P(
                                          PlannerKind::CarrtW, PlannerKind::CarrtM),
                        ::testing::Values(CostType::Integral, CostType::MechanicalWork)),
     [](const auto& param_info) {
-      std::string n(planner_name(std::get<0>(param_info.param)));
-      for (auto& ch : n)
-        if (ch == '-') ch = '_';
-      return n + (std::get<1>(param_info.param) == CostType::Integral ? "_integral" : "_work");
+      return test::test_name(std::get<0>(param_info.param)) +
+             (std::get<1>(param_info.param) == CostType::Integral ? "_integral" : "_work");
     });
 
 TEST(TreeInvariants, CarrtKeepsExtraBranchesInTe) {
@@ -181,12 +179,7 @@ TEST_P(Convergence, WithinOnePercentOfTheStraightLineOnAConstantMap) {
 INSTANTIATE_TEST_SUITE_P(Planners, Convergence,
                          ::testing::Values(PlannerKind::RrtStar, PlannerKind::CarrtW,
                                            PlannerKind::CarrtM),
-                         [](const auto& param_info) {
-                           std::string n(planner_name(param_info.param));
-                           for (auto& ch : n)
-                             if (ch == '-') ch = '_';
-                           return n;
-                         });
+                         [](const auto& param_info) { return test::test_name(param_info.param); });
 
 TEST(Determinism, SameSeedSameResultAcrossThreadCounts) {
   const auto s = bumpy_with_obstacles(CostType::Integral);

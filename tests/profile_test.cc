@@ -31,7 +31,9 @@ PlannerSettings settings(PlannerKind, std::uint64_t iterations) {
   return s;
 }
 
-const PhaseStats& at(const Profile& p, Phase ph) { return p[ph]; }
+const PhaseStats& at(const Profile& p, Phase ph) {
+  return p[ph];
+}
 
 class ProfileConsistency : public ::testing::TestWithParam<PlannerKind> {};
 
@@ -49,7 +51,8 @@ TEST_P(ProfileConsistency, CountsMatchStatsAndTimesFitTheWallTime) {
   if (GetParam() != PlannerKind::Rrt) {
     EXPECT_EQ(at(p, Phase::Near).calls, at(p, Phase::ChooseParent).calls);
     // Choose_Parent costs an edge from x_nearest and from each near vertex other than it.
-    EXPECT_LE(at(p, Phase::EdgeCost).items, at(p, Phase::Near).items + at(p, Phase::ChooseParent).calls);
+    EXPECT_LE(at(p, Phase::EdgeCost).items,
+              at(p, Phase::Near).items + at(p, Phase::ChooseParent).calls);
     EXPECT_GE(at(p, Phase::EdgeCost).items, at(p, Phase::Near).items);
   }
   // Each CE iteration samples, evaluates and selects once.
@@ -68,21 +71,17 @@ TEST_P(ProfileConsistency, CountsMatchStatsAndTimesFitTheWallTime) {
     EXPECT_EQ(r.profile_samples[i].iterations, 500 * (i + 1));
     if (i > 0) {
       EXPECT_GE(r.profile_samples[i].vertices_te, r.profile_samples[i - 1].vertices_te);
-      EXPECT_GE(r.profile_samples[i].profile[Phase::Nearest].calls, r.profile_samples[i - 1].profile[Phase::Nearest].calls);
+      EXPECT_GE(r.profile_samples[i].profile[Phase::Nearest].calls,
+                r.profile_samples[i - 1].profile[Phase::Nearest].calls);
     }
   }
   EXPECT_EQ(r.profile_samples.back().profile[Phase::Nearest].calls, 2000u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Planners, ProfileConsistency,
-                         ::testing::Values(PlannerKind::Rrt, PlannerKind::RrtStar, PlannerKind::CarrtW,
-                                           PlannerKind::CarrtM),
-                         [](const auto& param_info) {
-                           std::string n(planner_name(param_info.param));
-                           for (auto& ch : n)
-                             if (ch == '-') ch = '_';
-                           return n;
-                         });
+                         ::testing::Values(PlannerKind::Rrt, PlannerKind::RrtStar,
+                                           PlannerKind::CarrtW, PlannerKind::CarrtM),
+                         [](const auto& param_info) { return test::test_name(param_info.param); });
 
 TEST(Profile, CanBeSwitchedOffWithoutChangingTheResult) {
   auto on = settings(PlannerKind::CarrtW, 800);
@@ -116,7 +115,8 @@ TEST(Trace, IsValidTraceEventJsonWithNestedBeginEndPairs) {
   std::map<long long, double> last_ts;
   std::size_t begins = 0, workers = 0;
   for (const auto& e : events) {
-    for (const char* key : {"name", "ph", "ts", "pid", "tid"}) ASSERT_TRUE(e.contains(key)) << e.dump();
+    for (const char* key : {"name", "ph", "ts", "pid", "tid"})
+      ASSERT_TRUE(e.contains(key)) << e.dump();
     const std::string ph = e["ph"];
     const long long tid = e["tid"];
     if (ph == "M") continue;

@@ -22,20 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-class ScenarioTest : public ::testing::Test {
+class ScenarioTest : public carrt::test::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("carrt_scenario_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-            std::to_string(static_cast<long long>(::getpid())));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
 
   fs::path write(const std::string& name, const std::string& text) const {
     const fs::path p = dir_ / name;
@@ -55,7 +43,6 @@ class ScenarioTest : public ::testing::Test {
     return "";
   }
 
-  fs::path dir_;
 };
 
 const double unit_bounds[2][2] = {{0.0, 1.0}, {0.0, 1.0}};

@@ -2,13 +2,47 @@
 // Helpers shared by the tests: in-memory scenarios and an independent,
 // deliberately simple recomputation of path costs (fine fixed steps, no
 // per-cell logic) to hold the planners' exact costs against.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <memory>
+#include <string>
+#include <system_error>
 #include <vector>
 
 #include "carrt/engine/scenario.hpp"
+#include "carrt/engine/settings.hpp"
 
 namespace carrt::test {
+
+/// A fixture with a fresh temporary directory per test (named after the test and
+/// the process), removed afterwards.
+class TempDirTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::temp_directory_path() /
+           ("carrt_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+            std::to_string(static_cast<long long>(::getpid())));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  std::filesystem::path dir_;
+};
+
+/// A planner's name usable in a test name ("carrt-w" -> "carrt_w").
+inline std::string test_name(PlannerKind kind) {
+  std::string n(planner_name(kind));
+  for (auto& ch : n)
+    if (ch == '-') ch = '_';
+  return n;
+}
 
 template <class F>
 kernels::Grid2 grid_from(std::size_t rows, std::size_t cols, double lo, double hi, F&& f) {
