@@ -209,6 +209,33 @@ TEST(Settings, InvalidValuesAreErrors) {
   EXPECT_EQ(parse_planner_kind("carrt-m"), PlannerKind::CarrtM);
 }
 
+TEST(Solve, CheckpointsRecordTheStateAtEachRequestedTime) {
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  auto settings = iterations(1500, 4);
+  settings.checkpoints_s = {1e-9, 1e6, 2e6};  // one after the first iteration, two past the end
+  const auto r = plan(s, PlannerKind::CarrtW, settings);
+  ASSERT_TRUE(r.solved);
+  ASSERT_EQ(r.checkpoints.size(), 3u);
+  EXPECT_GE(r.checkpoints[0].iterations, 1u);
+  EXPECT_LT(r.checkpoints[0].iterations, 1500u);
+  for (const auto& c : {r.checkpoints[1], r.checkpoints[2]}) {  // not reached: the final state
+    EXPECT_EQ(c.iterations, r.stats.iterations);
+    EXPECT_EQ(c.vertices_te, r.stats.vertices_te);
+    EXPECT_EQ(c.vertices_t, r.stats.vertices_t);
+    EXPECT_EQ(c.long_extensions, r.stats.long_extensions);
+    EXPECT_TRUE(c.solved);
+    EXPECT_EQ(c.cost, r.cost);
+    EXPECT_LT(c.t, c.at);
+  }
+  if (r.checkpoints[0].solved) {  // then its cost is one of the trace's, at or before that iteration
+    bool found = false;
+    for (const auto& e : r.trace) found |= e.cost == r.checkpoints[0].cost && e.iterations <= r.checkpoints[0].iterations;
+    EXPECT_TRUE(found);
+  }
+  settings.checkpoints_s = {2.0, 1.0};
+  EXPECT_THROW(plan(s, PlannerKind::CarrtW, settings), InputError);
+}
+
 TEST(Solve, UnreachableGoalIsUnsolvedNotAnError) {
   auto s = ridge();
   s.obstacles.boxes.push_back({{3, -2}, {7, -1.5}});

@@ -106,6 +106,15 @@ nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_n
   auto trace = nlohmann::json::array();
   for (const auto& t : r.trace) trace.push_back({{"t", t.t}, {"iterations", t.iterations}, {"cost", t.cost}});
   j["trace"] = trace;
+  if (!r.checkpoints.empty()) {
+    auto cps = nlohmann::json::array();
+    for (const auto& c : r.checkpoints)
+      cps.push_back({{"at", c.at}, {"t", c.t}, {"solved", c.solved},
+                     {"cost", c.solved ? nlohmann::json(c.cost) : nlohmann::json(nullptr)},
+                     {"iterations", c.iterations}, {"vertices_T", c.vertices_t}, {"vertices_Te", c.vertices_te},
+                     {"ce_extensions", c.ce_extensions}, {"long_extensions", c.long_extensions}});
+    j["checkpoints"] = cps;
+  }
   if (r.profile.enabled) j["profile"] = profile_to_json(r.profile);
   if (!r.profile_samples.empty()) {
     auto samples = nlohmann::json::array();

@@ -47,6 +47,9 @@ void PlannerSettings::validate() const {
   require(std::isfinite(ce_min_sigma) && ce_min_sigma > 0, "ce_min_sigma", "must be > 0");
   require(std::isfinite(u_max) && u_max > 0, "u_max", "must be > 0");
   require(std::isfinite(ce_heading_sigma) && ce_heading_sigma >= 0, "ce_heading_sigma", "must be >= 0");
+  for (std::size_t i = 0; i < checkpoints_s.size(); ++i)
+    require(std::isfinite(checkpoints_s[i]) && checkpoints_s[i] > 0 && (i == 0 || checkpoints_s[i] > checkpoints_s[i - 1]),
+            "checkpoints_s", "must be finite, > 0 and strictly increasing");
 }
 
 }  // namespace carrt

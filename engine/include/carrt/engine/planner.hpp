@@ -104,13 +104,17 @@ class Planner {
     prof_.start(s_.profile || s_.trace || s_.profile_every > 0, t0_,
                 static_cast<std::size_t>(arena_.max_concurrency()));
     if (tree_.size() == 0) add_vertex(problem_.start, kNoVertex, 0.0, true);
+    checkpoints_.clear();
+    next_checkpoint_ = 0;
     while (stats_.iterations < s_.max_iterations && !out_of_time()) {
       if (s_.trace) prof_.set_tracing(trace_this_iteration(stats_.iterations));
       iterate();
       ++stats_.iterations;
       if (s_.profile_every > 0 && stats_.iterations % s_.profile_every == 0) snapshot();
+      if (next_checkpoint_ < s_.checkpoints_s.size()) record_checkpoints(elapsed());
     }
     prof_.set_tracing(false);
+    record_checkpoints(kInf);  // the ones the solve did not reach: its final state
     return result();
   }
 
@@ -166,6 +170,17 @@ class Planner {
     p.standard_extensions = stats_.standard_extensions;
     p.profile = prof_.profile;
     samples_.push_back(p);
+  }
+
+  /// Records every checkpoint due by time `now` (all remaining ones for now = inf).
+  void record_checkpoints(double now) {
+    const double t = elapsed();
+    for (; next_checkpoint_ < s_.checkpoints_s.size() && s_.checkpoints_s[next_checkpoint_] <= now; ++next_checkpoint_) {
+      const bool solved = best_goal_ != kNoVertex;
+      checkpoints_.push_back({s_.checkpoints_s[next_checkpoint_], t, solved, solved ? best_cost_ : 0.0,
+                              stats_.iterations, vertices_t_, tree_.size(), stats_.ce_extensions,
+                              stats_.long_extensions});
+    }
   }
 
   void start_clock() {
@@ -715,6 +730,7 @@ class Planner {
     r.stats.vertices_t = vertices_t_;
     r.stats.time_s = elapsed();
     r.trace = trace_;
+    r.checkpoints = checkpoints_;
     r.profile = prof_.profile;
     r.profile_samples = samples_;
     if (s_.trace) r.phase_trace = prof_.trace;
@@ -749,6 +765,8 @@ class Planner {
   std::uint32_t best_goal_ = kNoVertex;
   double best_cost_ = kInf;
   std::vector<TraceEntry> trace_;
+  std::vector<Checkpoint> checkpoints_;
+  std::size_t next_checkpoint_ = 0;
   SolveStats stats_;
   Clock::time_point t0_{}, deadline_{};
   std::vector<Candidate> cand_;

@@ -29,6 +29,21 @@ struct SolveStats {
   double time_s = 0.0;                   // wall-clock solve time, seconds
 };
 
+/// The state of a solve at one of PlannerSettings::checkpoints_s. A checkpoint the
+/// solve did not live to see (it stopped earlier, by the iteration limit or the
+/// time limit) holds the final state, with `t` the time the solve actually ended.
+struct Checkpoint {
+  double at;                 // the requested time, seconds
+  double t;                  // when it was recorded (>= at unless the solve ended first)
+  bool solved;               // a goal path existed
+  double cost;               // best goal cost then (0 when !solved)
+  std::uint64_t iterations;  // completed iterations
+  std::uint64_t vertices_t;
+  std::uint64_t vertices_te;
+  std::uint64_t ce_extensions;
+  std::uint64_t long_extensions;
+};
+
 /// The final trees, when PlannerSettings::record_tree is set: vertex positions,
 /// parents (kNoParent for the root) and membership of T (the rest is T_e only).
 /// Vertex 0 is the root (the start); O(|V_e|) memory. carrt::tree_to_json turns
@@ -50,6 +65,7 @@ struct PlanResult {
   double cost = 0.0;  // exact cost of `path` under the scenario's cost definition
   std::vector<std::vector<double>> path;  // start ... a point inside the goal region
   std::vector<TraceEntry> trace;
+  std::vector<Checkpoint> checkpoints;  // one per PlannerSettings::checkpoints_s entry
   SolveStats stats;
   TreeDump tree;  // empty unless requested
   Profile profile;                             // per-phase totals (profile.enabled)

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace carrt {
 
@@ -40,6 +41,10 @@ struct PlannerSettings {
   std::uint64_t profile_every = 0;     // > 0: a cumulative snapshot every this many iterations
   bool trace = false;                  // record phase begin/end events (bounded, see docs)
   std::uint64_t trace_full_iterations = 200;  // traced in full; later ones at doubling strides
+  // Times (seconds since the solve started, increasing, each > 0) at which the
+  // solve records a Checkpoint (best cost, iterations, tree sizes) in
+  // PlanResult::checkpoints: one run gives the state at every deadline of a benchmark.
+  std::vector<double> checkpoints_s;
 
   // RRT* (OMPL names)
   double range = 1.0;          // rho: steering range / extension unit
