@@ -11,8 +11,10 @@ PlannerKind parse_planner_kind(std::string_view name) {
   if (name == "rrtstar") return PlannerKind::RrtStar;
   if (name == "carrt-w") return PlannerKind::CarrtW;
   if (name == "carrt-m") return PlannerKind::CarrtM;
+  if (name == "scerrt") return PlannerKind::Scerrt;
+  if (name == "tcerrt") return PlannerKind::Tcerrt;
   throw InputError("unknown planner '" + std::string(name) +
-                   "' (expected rrt, rrtstar, carrt-w or carrt-m)");
+                   "' (expected rrt, rrtstar, carrt-w, carrt-m, scerrt or tcerrt)");
 }
 
 std::string_view planner_name(PlannerKind kind) {
@@ -21,6 +23,8 @@ std::string_view planner_name(PlannerKind kind) {
     case PlannerKind::RrtStar: return "rrtstar";
     case PlannerKind::CarrtW: return "carrt-w";
     case PlannerKind::CarrtM: return "carrt-m";
+    case PlannerKind::Scerrt: return "scerrt";
+    case PlannerKind::Tcerrt: return "tcerrt";
   }
   return "?";
 }
@@ -50,6 +54,14 @@ void PlannerSettings::validate() const {
   for (std::size_t i = 0; i < checkpoints_s.size(); ++i)
     require(std::isfinite(checkpoints_s[i]) && checkpoints_s[i] > 0 && (i == 0 || checkpoints_s[i] > checkpoints_s[i - 1]),
             "checkpoints_s", "must be finite, > 0 and strictly increasing");
+  require(ce_sampling_share >= 0 && ce_sampling_share < 1, "ce_sampling_share",
+          "(p_ce) must be in [0, 1): the uniform share keeps RRT*'s guarantees");
+  require(ce_sampling_elite > 0 && ce_sampling_elite <= 1, "ce_sampling_elite", "must be in (0, 1]");
+  require(ce_sampling_smoothing > 0 && ce_sampling_smoothing <= 1, "ce_sampling_smoothing", "(alpha) must be in (0, 1]");
+  require(std::isfinite(ce_sampling_min_sigma) && ce_sampling_min_sigma > 0, "ce_sampling_min_sigma", "must be > 0");
+  require(ce_sampling_archive >= 1, "ce_sampling_archive", "must be >= 1");
+  require(scerrt_components >= 1, "scerrt_components", "must be >= 1");
+  require(tcerrt_waypoints >= 1, "tcerrt_waypoints", "must be >= 1");
 }
 
 }  // namespace carrt

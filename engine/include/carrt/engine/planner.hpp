@@ -14,6 +14,7 @@
 #include <numbers>
 #include <vector>
 
+#include "carrt/engine/ce_sampling.hpp"
 #include "carrt/engine/cost.hpp"
 #include "carrt/engine/errors.hpp"
 #include "carrt/engine/profile.hpp"
@@ -88,6 +89,7 @@ class Planner {
     s_.validate();
     if (kind_ == PlannerKind::CarrtM && !kHasUnicycle)
       throw InputError("planner 'carrt-m' needs a unicycle robot in the plane");
+    ce_ = make_ce_sampler<D>(kind_, s_, &problem_.lo[0], &problem_.hi[0]);  // SCERRT* / TCERRT*
     constexpr double d = D;
     const double zeta = std::pow(std::numbers::pi, d / 2) / std::tgamma(d / 2 + 1);
     gamma_ = s_.rewire_factor * std::pow(2 * (1 + 1 / d), 1 / d) *
@@ -203,6 +205,16 @@ class Planner {
   State sample() {
     auto scope = prof_.scope(Phase::Sample, 1);
     State x{};
+    if (ce_) {  // SCERRT* / TCERRT*: the CE density, refitted on each new best goal path
+      if (ce_stale_) {
+        std::vector<State> path;
+        for (auto v = best_goal_; v != kNoVertex; v = tree_.parent[v]) path.push_back(tree_.pos[v]);
+        std::reverse(path.begin(), path.end());
+        ce_->observe(path, best_cost_);
+        ce_stale_ = false;
+      }
+      if (ce_->draw(rng_, x) && problem_.valid(x)) return x;
+    }
     if (s_.goal_bias > 0 && rng_.uniform() < s_.goal_bias) {
       for (int attempt = 0; attempt < 100; ++attempt) {
         double n2 = 0;
@@ -460,6 +472,7 @@ class Planner {
     if (!tree_.in_goal[v] || !(tree_.cost[v] < best_cost_)) return;
     best_cost_ = tree_.cost[v];
     best_goal_ = v;
+    ce_stale_ = ce_ != nullptr;
     trace_.push_back({elapsed(), stats_.iterations + 1, best_cost_});
   }
 
@@ -777,6 +790,8 @@ class Planner {
   std::vector<double> edges_;
   PhaseProfiler prof_;
   std::vector<ProfileSample> samples_;
+  std::unique_ptr<CeSampler<D>> ce_;  // SCERRT* / TCERRT* only
+  bool ce_stale_ = false;             // the best goal path changed since the last fit
 };
 
 }  // namespace carrt

@@ -9,12 +9,13 @@
 
 namespace carrt {
 
-/// The four planners of docs/planners.md, all run by carrt::Planner: RRT, RRT*,
-/// CARRT*(W) (cross-entropy extensions with waypoint primitives) and CARRT*(M)
-/// (unicycle motion primitives).
-enum class PlannerKind { Rrt, RrtStar, CarrtW, CarrtM };
+/// The planners of docs/planners.md, all run by carrt::Planner: RRT, RRT*,
+/// CARRT*(W) (cross-entropy extensions with waypoint primitives), CARRT*(M)
+/// (unicycle motion primitives) and the baselines SCERRT* and TCERRT* (RRT*
+/// with cross-entropy sampling in state space / trajectory space).
+enum class PlannerKind { Rrt, RrtStar, CarrtW, CarrtM, Scerrt, Tcerrt };
 
-/// "rrt", "rrtstar", "carrt-w", "carrt-m". Throws InputError for anything else.
+/// "rrt", "rrtstar", "carrt-w", "carrt-m", "scerrt", "tcerrt". Throws InputError for anything else.
 /// Case-sensitive. Thread-safe (no state); O(1).
 PlannerKind parse_planner_kind(std::string_view name);
 /// The CLI name of `kind`, the inverse of parse_planner_kind. The view refers to
@@ -62,6 +63,15 @@ struct PlannerSettings {
   double ce_min_sigma = 1e-3;      // floor on every refitted std. dev.
   double u_max = 1.5707963267948966;  // motion primitives: |angular velocity| bound, rad/s
   double ce_heading_sigma = 1.0;      // motion primitives: initial std. dev. of the start heading, rad
+
+  // SCERRT* / TCERRT* (cross-entropy sampling once a solution exists; docs/planners.md)
+  double ce_sampling_share = 0.5;      // p_ce: share of samples drawn from the CE density
+  double ce_sampling_elite = 0.3;      // share of the archived goal paths that form the elite set
+  double ce_sampling_smoothing = 0.7;  // alpha: mu <- alpha mu_new + (1 - alpha) mu_old, Sigma likewise
+  double ce_sampling_min_sigma = 1.0;  // floor on every std. dev., m; also the same-route distance
+  unsigned ce_sampling_archive = 10;   // distinct goal paths kept (cheapest first)
+  unsigned scerrt_components = 8;      // SCERRT*: mixture components (arc-length bins)
+  unsigned tcerrt_waypoints = 10;      // TCERRT*: waypoints per sampled trajectory
 
   /// Throws InputError naming the first invalid parameter (the rules are in
   /// docs/planners.md). Thread-safe (const, no state); O(1).
