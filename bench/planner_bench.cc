@@ -30,12 +30,16 @@ void BM_Plan_RrtStar(benchmark::State& state) { run_planner(state, carrt::Planne
 void BM_Plan_CarrtW(benchmark::State& state) { run_planner(state, carrt::PlannerKind::CarrtW); }
 void BM_Plan_CarrtM(benchmark::State& state) { run_planner(state, carrt::PlannerKind::CarrtM); }
 void BM_Plan_Rrt(benchmark::State& state) { run_planner(state, carrt::PlannerKind::Rrt); }
+void BM_Plan_Scerrt(benchmark::State& state) { run_planner(state, carrt::PlannerKind::Scerrt); }
+void BM_Plan_Tcerrt(benchmark::State& state) { run_planner(state, carrt::PlannerKind::Tcerrt); }
 
 // Args: iterations, profile on/off (the profiling overhead is the ratio of the two).
 BENCHMARK(BM_Plan_Rrt)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Plan_RrtStar)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Plan_CarrtW)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Plan_CarrtM)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Plan_Scerrt)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Plan_Tcerrt)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -353,7 +353,7 @@ TEST_F(CliErrors, InfiniteTimeBudget) { expect_error(plan(base_scenario(), flat_
 TEST_F(CliErrors, NanTimeBudget) { expect_error(plan(base_scenario(), flat_csv, "--time nan"), {"--time"}); }
 TEST_F(CliErrors, NonNumericTimeBudget) { expect_error(plan(base_scenario(), flat_csv, "--time soon"), {"--time"}); }
 TEST_F(CliErrors, UnknownPlanner) {
-  expect_error(plan(base_scenario(), flat_csv, "--planner foo"), {"unknown planner 'foo'"});
+  expect_error(plan(base_scenario(), flat_csv, "--planner foo"), {"unknown planner 'foo'", "scerrt", "tcerrt"});
 }
 TEST_F(CliErrors, ZeroRange) { expect_error(plan(base_scenario(), flat_csv, "--range 0"), {"'range'", "must be > 0"}); }
 TEST_F(CliErrors, TooFewCeSamples) {
@@ -387,7 +387,7 @@ TEST_F(CliErrors, UnreachableGoalIsNotAnError) {
       {{"type", "box"}, {"min", {5.5, 5.5}}, {"max", {6.0, 8.5}}},
       {{"type", "box"}, {"min", {8.0, 5.5}}, {"max", {8.5, 8.5}}},
   };
-  for (const char* planner : {"rrt", "rrtstar", "carrt-w", "carrt-m"}) {
+  for (const char* planner : {"rrt", "rrtstar", "carrt-w", "carrt-m", "scerrt", "tcerrt"}) {
     SCOPED_TRACE(planner);
     fs::remove(dir_ / "r.json");
     const RunResult r = plan(s, flat_csv, std::string("--planner ") + planner);

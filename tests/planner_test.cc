@@ -107,7 +107,8 @@ TEST_P(TreeInvariants, HoldAfterThousandsOfIterations) {
 INSTANTIATE_TEST_SUITE_P(
     AllPlanners, TreeInvariants,
     ::testing::Combine(::testing::Values(PlannerKind::Rrt, PlannerKind::RrtStar,
-                                         PlannerKind::CarrtW, PlannerKind::CarrtM),
+                                         PlannerKind::CarrtW, PlannerKind::CarrtM,
+                                         PlannerKind::Scerrt, PlannerKind::Tcerrt),
                        ::testing::Values(CostType::Integral, CostType::MechanicalWork)),
     [](const auto& param_info) {
       return test::test_name(std::get<0>(param_info.param)) +
@@ -178,7 +179,8 @@ TEST_P(Convergence, WithinOnePercentOfTheStraightLineOnAConstantMap) {
 
 INSTANTIATE_TEST_SUITE_P(Planners, Convergence,
                          ::testing::Values(PlannerKind::RrtStar, PlannerKind::CarrtW,
-                                           PlannerKind::CarrtM),
+                                           PlannerKind::CarrtM, PlannerKind::Scerrt,
+                                           PlannerKind::Tcerrt),
                          [](const auto& param_info) { return test::test_name(param_info.param); });
 
 TEST(Determinism, SameSeedSameResultAcrossThreadCounts) {
@@ -194,6 +196,27 @@ TEST(Determinism, SameSeedSameResultAcrossThreadCounts) {
   EXPECT_NE(a.path, c.path);
 }
 
+class DeterminismCe : public ::testing::TestWithParam<PlannerKind> {};
+
+// The CE samplers draw from the planner's stream only: the seed alone fixes the path.
+TEST_P(DeterminismCe, SameSeedSameResultAcrossThreadCounts) {
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  auto settings = iterations(1500, 9);
+  const auto a = plan(s, GetParam(), settings);
+  settings.threads = 2;
+  const auto b = plan(s, GetParam(), settings);
+  ASSERT_TRUE(a.solved);
+  EXPECT_EQ(a.path, b.path);
+  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.stats.vertices_te, b.stats.vertices_te);
+  settings.seed = 10;
+  const auto c = plan(s, GetParam(), settings);
+  EXPECT_NE(a.path, c.path);
+}
+
+INSTANTIATE_TEST_SUITE_P(Baselines, DeterminismCe, ::testing::Values(PlannerKind::Scerrt, PlannerKind::Tcerrt),
+                         [](const auto& param_info) { return test::test_name(param_info.param); });
+
 TEST(Settings, InvalidValuesAreErrors) {
   const auto s = ridge();
   auto bad = iterations(10);
@@ -207,6 +230,10 @@ TEST(Settings, InvalidValuesAreErrors) {
   EXPECT_THROW(plan(s, PlannerKind::Rrt, bad), InputError);
   EXPECT_THROW(parse_planner_kind("rrt-star"), InputError);
   EXPECT_EQ(parse_planner_kind("carrt-m"), PlannerKind::CarrtM);
+  EXPECT_EQ(parse_planner_kind("scerrt"), PlannerKind::Scerrt);
+  EXPECT_EQ(parse_planner_kind("tcerrt"), PlannerKind::Tcerrt);
+  EXPECT_EQ(planner_name(PlannerKind::Scerrt), "scerrt");
+  EXPECT_EQ(planner_name(PlannerKind::Tcerrt), "tcerrt");
 }
 
 TEST(Solve, CheckpointsRecordTheStateAtEachRequestedTime) {

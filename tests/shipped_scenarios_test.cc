@@ -136,7 +136,7 @@ TEST_P(ShippedScenario, solves_validly_and_reproducibly) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPlanners, ShippedScenario,
-                         testing::ValuesIn(all_cases({"rrt", "rrtstar", "carrt-w", "carrt-m"})),
+                         testing::ValuesIn(all_cases({"rrt", "rrtstar", "carrt-w", "carrt-m", "scerrt", "tcerrt"})),
                          case_name);
 
 // Two threads evaluate the CE samples in parallel; the result must still be a

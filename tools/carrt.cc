@@ -301,7 +301,7 @@ int main(int argc, char** argv) {
   PlanOptions po;
   auto* plan = app.add_subcommand("plan", "Plan on a scenario file and write the result JSON");
   plan->add_option("scenario", po.scenario, "Scenario JSON file")->required();
-  plan->add_option("--planner", po.planner, "rrt, rrtstar, carrt-w or carrt-m")->capture_default_str();
+  plan->add_option("--planner", po.planner, "rrt, rrtstar, carrt-w, carrt-m, scerrt or tcerrt")->capture_default_str();
   plan->add_option("--time", po.time, "Wall-clock budget in seconds (> 0)")->capture_default_str();
   plan->add_option("--iterations", po.iterations, "Iteration limit (0: none)");
   plan->add_option("--seed", po.seed, "Random seed")->capture_default_str();
@@ -324,6 +324,23 @@ int main(int argc, char** argv) {
   plan->add_option("--ce-iterations", po.settings.ce_iterations, "N_iter: CE iterations")->capture_default_str();
   plan->add_option("--ce-elite", po.settings.ce_elite, "eta_b: elite fraction by cost")->capture_default_str();
   plan->add_option("--ce-elite-near", po.settings.ce_elite_near, "eta_a: fraction kept by terminal distance")->capture_default_str();
+  plan->add_option("--checkpoints", po.settings.checkpoints_s,
+                   "Record best cost, iterations and tree sizes at these times, seconds (e.g. 0.1,1,10)")
+      ->delimiter(',');
+  plan->add_option("--ce-sampling-share", po.settings.ce_sampling_share,
+                   "scerrt/tcerrt: share of samples from the CE density (p_ce)")->capture_default_str();
+  plan->add_option("--ce-sampling-elite", po.settings.ce_sampling_elite,
+                   "scerrt/tcerrt: elite share of the archived goal paths")->capture_default_str();
+  plan->add_option("--ce-sampling-smoothing", po.settings.ce_sampling_smoothing,
+                   "scerrt/tcerrt: smoothing alpha of the refitted density")->capture_default_str();
+  plan->add_option("--ce-sampling-min-sigma", po.settings.ce_sampling_min_sigma,
+                   "scerrt/tcerrt: floor on the density's std. dev.")->capture_default_str();
+  plan->add_option("--ce-sampling-archive", po.settings.ce_sampling_archive,
+                   "scerrt/tcerrt: distinct goal paths kept")->capture_default_str();
+  plan->add_option("--scerrt-components", po.settings.scerrt_components,
+                   "scerrt: mixture components")->capture_default_str();
+  plan->add_option("--tcerrt-waypoints", po.settings.tcerrt_waypoints,
+                   "tcerrt: waypoints per sampled trajectory")->capture_default_str();
 
   GenOptions go;
   ReferenceOptions refo;
