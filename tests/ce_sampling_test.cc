@@ -18,7 +18,9 @@ using P2 = std::array<double, 2>;
 const double kLo[2] = {-15, -15};
 const double kHi[2] = {15, 15};
 
-std::vector<P2> straight(double y, double x0 = -10, double x1 = 10) { return {{x0, y}, {0.5 * (x0 + x1), y}, {x1, y}}; }
+std::vector<P2> straight(double y, double x0 = -10, double x1 = 10) {
+  return {{x0, y}, {0.5 * (x0 + x1), y}, {x1, y}};
+}
 
 TEST(ResamplePolyline, EqualArcLengthOnAnLShape) {
   const std::vector<P2> l = {{0, 0}, {3, 0}, {3, 1}};  // length 4
@@ -239,7 +241,8 @@ TEST(CePlanners, ConcentrateTheTreeAroundTheBestPath) {
     for (std::size_t v = first; v < r.tree.parent.size(); ++v, ++n) {
       double d = 1e300;
       for (const auto& q : dense)
-        d = std::min(d, std::hypot(r.tree.positions[2 * v] - q[0], r.tree.positions[2 * v + 1] - q[1]));
+        d = std::min(
+            d, std::hypot(r.tree.positions[2 * v] - q[0], r.tree.positions[2 * v + 1] - q[1]));
       near += d < 3.0;
     }
     return static_cast<double>(near) / static_cast<double>(n);

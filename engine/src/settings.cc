@@ -56,9 +56,12 @@ void PlannerSettings::validate() const {
             "checkpoints_s", "must be finite, > 0 and strictly increasing");
   require(ce_sampling_share >= 0 && ce_sampling_share < 1, "ce_sampling_share",
           "(p_ce) must be in [0, 1): the uniform share keeps RRT*'s guarantees");
-  require(ce_sampling_elite > 0 && ce_sampling_elite <= 1, "ce_sampling_elite", "must be in (0, 1]");
-  require(ce_sampling_smoothing > 0 && ce_sampling_smoothing <= 1, "ce_sampling_smoothing", "(alpha) must be in (0, 1]");
-  require(std::isfinite(ce_sampling_min_sigma) && ce_sampling_min_sigma > 0, "ce_sampling_min_sigma", "must be > 0");
+  require(ce_sampling_elite > 0 && ce_sampling_elite <= 1, "ce_sampling_elite",
+          "must be in (0, 1]");
+  require(ce_sampling_smoothing > 0 && ce_sampling_smoothing <= 1, "ce_sampling_smoothing",
+          "(alpha) must be in (0, 1]");
+  require(std::isfinite(ce_sampling_min_sigma) && ce_sampling_min_sigma > 0,
+          "ce_sampling_min_sigma", "must be > 0");
   require(ce_sampling_archive >= 1, "ce_sampling_archive", "must be >= 1");
   require(scerrt_components >= 1, "scerrt_components", "must be >= 1");
   require(tcerrt_waypoints >= 1, "tcerrt_waypoints", "must be >= 1");

@@ -106,8 +106,9 @@ class EliteArchive {
     std::vector<const Entry*> out;
     if (entries_.empty()) return out;
     const auto n = std::clamp<std::size_t>(
-        static_cast<std::size_t>(std::ceil(fraction * static_cast<double>(entries_.size()) - 1e-12)), 1,
-        entries_.size());
+        static_cast<std::size_t>(
+            std::ceil(fraction * static_cast<double>(entries_.size()) - 1e-12)),
+        1, entries_.size());
     for (std::size_t i = 0; i < n; ++i) out.push_back(&entries_[i]);
     return out;
   }
@@ -183,8 +184,10 @@ class CeSampler {
   double min_var() const { return s_.ce_sampling_min_sigma * s_.ce_sampling_min_sigma; }
   /// The first fit is taken as is; later ones are smoothed into the current one.
   void adopt(const kernels::GaussianPrimitives& fresh, kernels::GaussianPrimitives& current) const {
-    if (fits_ == 0) current = fresh;
-    else smooth_gaussians(fresh, s_.ce_sampling_smoothing, current);
+    if (fits_ == 0)
+      current = fresh;
+    else
+      smooth_gaussians(fresh, s_.ce_sampling_smoothing, current);
   }
 
   PlannerSettings s_;
@@ -205,7 +208,8 @@ class StateCeSampler final : public CeSampler<D> {
   using State = std::array<double, D>;
   static constexpr int kPointsPerBin = 4;
 
-  StateCeSampler(const PlannerSettings& s, const double* lo, const double* hi) : CeSampler<D>(s, lo, hi) {}
+  StateCeSampler(const PlannerSettings& s, const double* lo, const double* hi)
+      : CeSampler<D>(s, lo, hi) {}
 
   bool draw(kernels::Rng& rng, State& x) override {
     if (!this->ready()) return false;
@@ -225,7 +229,8 @@ class StateCeSampler final : public CeSampler<D> {
     std::vector<double> fractions;
     for (std::size_t j = 0; j < K; ++j)
       for (int i = 0; i < kPointsPerBin; ++i)
-        fractions.push_back((static_cast<double>(j) + (i + 0.5) / kPointsPerBin) / static_cast<double>(K));
+        fractions.push_back((static_cast<double>(j) + (i + 0.5) / kPointsPerBin) /
+                            static_cast<double>(K));
     std::vector<std::vector<State>> pts;
     for (const auto* e : elite) pts.push_back(resample_polyline<D>(e->path, fractions));
     if (comps_.size() != K) comps_.assign(K, one_primitive());
@@ -264,7 +269,8 @@ class TrajectoryCeSampler final : public CeSampler<D> {
  public:
   using State = std::array<double, D>;
 
-  TrajectoryCeSampler(const PlannerSettings& s, const double* lo, const double* hi) : CeSampler<D>(s, lo, hi) {}
+  TrajectoryCeSampler(const PlannerSettings& s, const double* lo, const double* hi)
+      : CeSampler<D>(s, lo, hi) {}
 
   bool draw(kernels::Rng& rng, State& x) override {
     if (!this->ready()) return false;
@@ -290,7 +296,8 @@ class TrajectoryCeSampler final : public CeSampler<D> {
   void fit(const std::vector<const typename EliteArchive<D>::Entry*>& elite) override {
     const std::size_t m = this->s_.tcerrt_waypoints;
     std::vector<double> fractions;
-    for (std::size_t j = 1; j <= m; ++j) fractions.push_back(static_cast<double>(j) / static_cast<double>(m + 1));
+    for (std::size_t j = 1; j <= m; ++j)
+      fractions.push_back(static_cast<double>(j) / static_cast<double>(m + 1));
     std::vector<std::vector<double>> vecs;
     for (const auto* e : elite) {
       const auto pts = resample_polyline<D>(e->path, fractions);
@@ -319,8 +326,8 @@ class TrajectoryCeSampler final : public CeSampler<D> {
 /// The sampler of `kind` (SCERRT* or TCERRT*), or null for the other planners.
 /// `lo`, `hi`: the state box (D values each). `s` must be valid.
 template <int D>
-std::unique_ptr<CeSampler<D>> make_ce_sampler(PlannerKind kind, const PlannerSettings& s, const double* lo,
-                                              const double* hi) {
+std::unique_ptr<CeSampler<D>> make_ce_sampler(PlannerKind kind, const PlannerSettings& s,
+                                              const double* lo, const double* hi) {
   if (kind == PlannerKind::Scerrt) return std::make_unique<StateCeSampler<D>>(s, lo, hi);
   if (kind == PlannerKind::Tcerrt) return std::make_unique<TrajectoryCeSampler<D>>(s, lo, hi);
   return nullptr;

@@ -66,8 +66,8 @@ struct PlannerSettings {
 
   // SCERRT* / TCERRT* (cross-entropy sampling once a solution exists; docs/planners.md)
   double ce_sampling_share = 0.5;      // p_ce: share of samples drawn from the CE density
-  double ce_sampling_elite = 0.3;      // share of the archived goal paths that form the elite set
-  double ce_sampling_smoothing = 0.7;  // alpha: mu <- alpha mu_new + (1 - alpha) mu_old, Sigma likewise
+  double ce_sampling_elite = 0.3;      // share of the archived goal paths that form the elite
+  double ce_sampling_smoothing = 0.7;  // alpha: mu <- alpha mu_new + (1 - alpha) mu_old
   double ce_sampling_min_sigma = 1.0;  // floor on every std. dev., m; also the same-route distance
   unsigned ce_sampling_archive = 10;   // distinct goal paths kept (cheapest first)
   unsigned scerrt_components = 8;      // SCERRT*: mixture components (arc-length bins)
