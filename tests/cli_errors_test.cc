@@ -356,6 +356,15 @@ TEST_F(CliErrors, UnknownPlanner) {
   expect_error(plan(base_scenario(), flat_csv, "--planner foo"), {"unknown planner 'foo'", "scerrt", "tcerrt"});
 }
 TEST_F(CliErrors, ZeroRange) { expect_error(plan(base_scenario(), flat_csv, "--range 0"), {"'range'", "must be > 0"}); }
+TEST_F(CliErrors, CeSamplingShareOfOne) {
+  expect_error(plan(base_scenario(), flat_csv, "--planner scerrt --ce-sampling-share 1"), {"'ce_sampling_share'"});
+}
+TEST_F(CliErrors, ZeroTcerrtWaypoints) {
+  expect_error(plan(base_scenario(), flat_csv, "--planner tcerrt --tcerrt-waypoints 0"), {"'tcerrt_waypoints'"});
+}
+TEST_F(CliErrors, DecreasingCheckpoints) {
+  expect_error(plan(base_scenario(), flat_csv, "--checkpoints 0.5,0.1"), {"'checkpoints_s'"});
+}
 TEST_F(CliErrors, TooFewCeSamples) {
   expect_error(plan(base_scenario(), flat_csv, "--ce-samples 1"), {"'ce_samples'"});
 }
@@ -398,6 +407,16 @@ TEST_F(CliErrors, UnreachableGoalIsNotAnError) {
     ASSERT_TRUE(j.at("trace").is_array());
     EXPECT_TRUE(j.at("trace").empty());
   }
+}
+
+TEST_F(CliErrors, CheckpointsLandInTheResult) {
+  const RunResult r = plan(base_scenario(), flat_csv, "--planner tcerrt --time 100 --checkpoints 1e-9,1000");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json j = json::parse(read_text(dir_ / "r.json"));
+  ASSERT_EQ(j.at("checkpoints").size(), 2u);
+  EXPECT_EQ(j.at("checkpoints")[1].at("at"), 1000.0);
+  EXPECT_EQ(j.at("checkpoints")[1].at("iterations"), 200);  // not reached: the final state
+  EXPECT_EQ(j.at("planner"), "tcerrt");
 }
 
 // ---- help, version, gen ----
