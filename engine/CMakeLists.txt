@@ -4,6 +4,9 @@ add_library(carrt_engine
   src/scenario.cc
   src/settings.cc
   src/profile.cc
+  src/arm_problem.cc
+  src/arm_scenario.cc
+  src/arm_api.cc
 )
 add_library(carrt::engine ALIAS carrt_engine)
 target_include_directories(carrt_engine PUBLIC

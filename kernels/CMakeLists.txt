@@ -1,6 +1,7 @@
 add_library(carrt_kernels
   src/segment_cost.cc
   src/cross_entropy.cc
+  src/nao_arm.cc
 )
 add_library(carrt::kernels ALIAS carrt_kernels)
 target_include_directories(carrt_kernels PUBLIC

@@ -1,5 +1,6 @@
 add_library(carrt_spatial
   src/collision2d.cc
+  src/collision3d.cc
 )
 add_library(carrt::spatial ALIAS carrt_spatial)
 target_include_directories(carrt_spatial PUBLIC

@@ -123,7 +123,8 @@ void print_table(const carrt::PlanResult& r, double budget) {
 
 int run_plan(const PlanOptions& o) {
   if (!(o.time > 0) || !std::isfinite(o.time)) throw carrt::InputError("--time: must be > 0 seconds");
-  const carrt::PlaneScenario scenario = carrt::load_scenario(o.scenario);
+  const carrt::Scenario scenario = carrt::load_any_scenario(o.scenario);  // a plane or arm scenario
+  const std::string& scenario_name = carrt::scenario_name(scenario);
   const carrt::PlannerKind kind = carrt::parse_planner_kind(o.planner);
   carrt::PlannerSettings s = o.settings;
   s.time_limit_s = o.time;
@@ -136,7 +137,7 @@ int run_plan(const PlanOptions& o) {
   s.trace = !o.trace_file.empty();
   s.validate();
   const carrt::PlanResult r = carrt::plan(scenario, kind, s);
-  const nlohmann::json j = carrt::result_to_json(r, scenario.name, kind, s);
+  const nlohmann::json j = carrt::result_to_json(r, scenario_name, kind, s);
   if (!o.out.empty()) {
     std::ofstream out(o.out);
     if (!out) throw carrt::InputError("--out: cannot write '" + o.out + "'");
@@ -153,7 +154,7 @@ int run_plan(const PlanOptions& o) {
     out << carrt::tree_to_json(r.tree).dump() << '\n';
   }
   if (!o.quiet) {
-    std::printf("scenario %s, planner %s, seed %llu, budget %g s\n", scenario.name.c_str(),
+    std::printf("scenario %s, planner %s, seed %llu, budget %g s\n", scenario_name.c_str(),
                 o.planner.c_str(), static_cast<unsigned long long>(o.seed), o.time);
     print_table(r, o.time);
     std::printf("vertices: T %llu, T_e %llu; CE extensions %llu\n",

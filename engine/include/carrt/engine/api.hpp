@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "carrt/engine/arm_scenario.hpp"
 #include "carrt/engine/errors.hpp"
 #include "carrt/engine/result.hpp"
 #include "carrt/engine/scenario.hpp"
@@ -58,5 +59,23 @@ nlohmann::json tree_to_json(const TreeDump& t);
 /// CMakeLists.txt, the same as the CMake package's carrt_VERSION). Static storage;
 /// thread-safe.
 const char* version();
+
+// ---- Arm scenarios (P3, docs/arm.md) and any scenario ---------------------------
+
+/// Plans on an arm scenario (5-D for one arm, 10-D for two): rrt, rrtstar or
+/// carrt-w; carrt-m (unicycle primitives) is rejected with InputError, as are
+/// invalid settings and scenarios. The result path is a list of joint vectors
+/// (radians) and its cost the scenario's energy (joules). Same threading,
+/// determinism and time bound as the plane version.
+PlanResult plan(const ArmScenario& scenario, PlannerKind kind, const PlannerSettings& settings);
+
+/// Validity (joint limits, collisions at scenario.collision_step, start, goal) and
+/// the energy of a joint-space polyline. Never throws for a bad path. Thread-safe;
+/// O(path length / step).
+PathCheck check_path(const ArmScenario& scenario, const std::vector<std::vector<double>>& path);
+
+/// plan() / check_path() on whichever scenario kind `scenario` holds.
+PlanResult plan(const Scenario& scenario, PlannerKind kind, const PlannerSettings& settings);
+PathCheck check_path(const Scenario& scenario, const std::vector<std::vector<double>>& path);
 
 }  // namespace carrt

@@ -1,0 +1,143 @@
+#include "carrt/kernels/nao_arm.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace carrt::kernels {
+namespace {
+
+// The right arm from the Nao H25 V5 URDF (issue 5): joint origins in the parent
+// frame, axes (0 = x, 1 = y, 2 = z), hand tip in the wrist frame, link masses and
+// centres of mass in each link's own frame.
+constexpr double kOrigin[kArmJoints][3] = {
+    {0.0, -0.098, 0.100}, {0.0, 0.0, 0.0}, {0.105, -0.015, 0.0}, {0.0, 0.0, 0.0}, {0.05595, 0.0, 0.0}};
+constexpr int kAxis[kArmJoints] = {1, 2, 0, 2, 0};
+constexpr double kHand[3] = {0.05775, 0.0, -0.01213};
+constexpr double kMass[kArmJoints] = {0.09304, 0.15777, 0.06483, 0.07761, 0.18533};
+constexpr double kCom[kArmJoints][3] = {{-0.00165, 0.02663, 0.00014},
+                                        {0.02455, -0.00563, 0.0033},
+                                        {-0.02744, 0.0, -0.00014},
+                                        {0.02556, -0.00281, 0.00076},
+                                        {0.03434, 0.00088, 0.00308}};
+
+Eigen::Vector3d local(const double v[3], double ysign) { return {v[0], ysign * v[1], v[2]}; }
+
+Eigen::Matrix3d rotation(int axis, double q) {
+  const double c = std::cos(q), s = std::sin(q);
+  Eigen::Matrix3d r;
+  switch (axis) {
+    case 0: r << 1, 0, 0, 0, c, -s, 0, s, c; break;
+    case 1: r << c, 0, s, 0, 1, 0, -s, 0, c; break;
+    default: r << c, -s, 0, s, c, 0, 0, 0, 1; break;
+  }
+  return r;
+}
+
+}  // namespace
+
+ArmLimits nao_arm_limits(ArmSide side) {
+  if (side == ArmSide::Right)
+    return {{-2.08567, -1.32645, -2.08567, 0.0349066, -1.82387}, {2.08567, 0.314159, 2.08567, 1.54462, 1.82387}};
+  return {{-2.08567, -0.314159, -2.08567, -1.54462, -1.82387}, {2.08567, 1.32645, 2.08567, -0.0349066, 1.82387}};
+}
+
+double nao_arm_mass() {
+  double m = 0;
+  for (double v : kMass) m += v;
+  return m;
+}
+
+ArmFrames nao_arm_fk(ArmSide side, const double* q) {
+  const double ys = side == ArmSide::Right ? 1.0 : -1.0;
+  ArmFrames f;
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int j = 0; j < kArmJoints; ++j) {
+    p += r * local(kOrigin[j], ys);
+    r = r * rotation(kAxis[j], q[j]);
+    f.origin[j] = p;
+    f.axis[j] = r.col(kAxis[j]);
+    f.com[j] = p + r * local(kCom[j], ys);
+  }
+  f.tip = p + r * local(kHand, ys);
+  return f;
+}
+
+Eigen::Matrix<double, kArmJoints, 1> nao_arm_torques(const ArmFrames& f) {
+  // tau_j = g * z . (a_j x sum_{i>=j} m_i (c_i - o_j)), with suffix sums of m_i and m_i c_i.
+  Eigen::Matrix<double, kArmJoints, 1> tau;
+  double mass = 0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  for (int j = kArmJoints - 1; j >= 0; --j) {
+    mass += kMass[j];
+    moment += kMass[j] * f.com[j];
+    const Eigen::Vector3d r = moment - mass * f.origin[j];
+    tau[j] = kArmGravity * (f.axis[j].x() * r.y() - f.axis[j].y() * r.x());
+  }
+  return tau;
+}
+
+Eigen::Matrix<double, kArmJoints, 1> nao_arm_torques(ArmSide side, const double* q) {
+  return nao_arm_torques(nao_arm_fk(side, q));
+}
+
+double nao_arm_potential(ArmSide side, const double* q) {
+  const ArmFrames f = nao_arm_fk(side, q);
+  double v = 0;
+  for (int j = 0; j < kArmJoints; ++j) v += kMass[j] * kArmGravity * f.com[j].z();
+  return v;
+}
+
+double arm_edge_energy(const ArmSide* sides, std::size_t n_arms, const double* a, const double* b,
+                       const ArmEnergyParams& p) {
+  const std::size_t dim = n_arms * kArmJoints;
+  double len2 = 0;
+  for (std::size_t k = 0; k < dim; ++k) len2 += (b[k] - a[k]) * (b[k] - a[k]);
+  const double len = std::sqrt(len2);
+  if (len == 0) return 0.0;
+  const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(len / p.step)));
+  const double inv_n = 1.0 / static_cast<double>(n);
+  double energy = 0;
+  double q[kArmJoints];
+  for (std::size_t arm = 0; arm < n_arms; ++arm) {
+    const double* qa = a + arm * kArmJoints;
+    const double* qb = b + arm * kArmJoints;
+    auto at = [&](std::size_t k) {
+      const double t = static_cast<double>(k) * inv_n;
+      for (int j = 0; j < kArmJoints; ++j) q[j] = qa[j] + t * (qb[j] - qa[j]);
+      return q;
+    };
+    if (p.model == ArmEnergyModel::Abs) {
+      double dq[kArmJoints];
+      for (int j = 0; j < kArmJoints; ++j) dq[j] = std::abs(qb[j] - qa[j]) * inv_n;
+      // Trapezoid rule on |tau_j|: end points weigh half.
+      Eigen::Matrix<double, kArmJoints, 1> sum = Eigen::Matrix<double, kArmJoints, 1>::Zero();
+      for (std::size_t k = 0; k <= n; ++k) {
+        const Eigen::Matrix<double, kArmJoints, 1> tau = nao_arm_torques(sides[arm], at(k)).cwiseAbs();
+        sum += (k == 0 || k == n) ? Eigen::Matrix<double, kArmJoints, 1>(0.5 * tau) : tau;
+      }
+      for (int j = 0; j < kArmJoints; ++j) energy += sum[j] * dq[j];
+    }
+  }
+  if (p.model == ArmEnergyModel::MechanicalWork) {
+    // The positive part applies to the robot's total potential energy per step.
+    double prev = 0;
+    for (std::size_t k = 0; k <= n; ++k) {
+      const double t = static_cast<double>(k) * inv_n;
+      double v = 0;
+      for (std::size_t arm = 0; arm < n_arms; ++arm) {
+        for (int j = 0; j < kArmJoints; ++j) {
+          const std::size_t i = arm * kArmJoints + static_cast<std::size_t>(j);
+          q[j] = a[i] + t * (b[i] - a[i]);
+        }
+        v += nao_arm_potential(sides[arm], q);
+      }
+      if (k > 0) energy += std::max(0.0, v - prev);
+      prev = v;
+    }
+  }
+  return energy + p.epsilon * len;
+}
+
+}  // namespace carrt::kernels
