@@ -23,15 +23,18 @@ constexpr double kCom[kArmJoints][3] = {{-0.00165, 0.02663, 0.00014},
 
 Eigen::Vector3d local(const double v[3], double ysign) { return {v[0], ysign * v[1], v[2]}; }
 
-Eigen::Matrix3d rotation(int axis, double q) {
+// R <- R * Rot(axis, q): a rotation about a frame axis only mixes the other two
+// columns, which is about a third of the flops of a full 3x3 product.
+void rotate(Eigen::Vector3d col[3], int axis, double q) {
   const double c = std::cos(q), s = std::sin(q);
-  Eigen::Matrix3d r;
-  switch (axis) {
-    case 0: r << 1, 0, 0, 0, c, -s, 0, s, c; break;
-    case 1: r << c, 0, s, 0, 1, 0, -s, 0, c; break;
-    default: r << c, -s, 0, s, c, 0, 0, 0, 1; break;
-  }
-  return r;
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;  // Rot(axis) maps e_u -> c e_u + s e_v
+  const Eigen::Vector3d cu = col[u], cv = col[v];
+  col[u] = c * cu + s * cv;
+  col[v] = c * cv - s * cu;
+}
+
+Eigen::Vector3d apply(const Eigen::Vector3d col[3], const double v[3], double ysign) {
+  return col[0] * v[0] + col[1] * (ysign * v[1]) + col[2] * v[2];
 }
 
 }  // namespace
@@ -51,16 +54,16 @@ double nao_arm_mass() {
 ArmFrames nao_arm_fk(ArmSide side, const double* q) {
   const double ys = side == ArmSide::Right ? 1.0 : -1.0;
   ArmFrames f;
-  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d col[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (int j = 0; j < kArmJoints; ++j) {
-    p += r * local(kOrigin[j], ys);
-    r = r * rotation(kAxis[j], q[j]);
+    p += apply(col, kOrigin[j], ys);
+    rotate(col, kAxis[j], q[j]);
     f.origin[j] = p;
-    f.axis[j] = r.col(kAxis[j]);
-    f.com[j] = p + r * local(kCom[j], ys);
+    f.axis[j] = col[kAxis[j]];
+    f.com[j] = p + apply(col, kCom[j], ys);
   }
-  f.tip = p + r * local(kHand, ys);
+  f.tip = p + apply(col, kHand, ys);
   return f;
 }
 

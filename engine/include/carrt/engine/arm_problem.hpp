@@ -60,7 +60,9 @@ struct ArmEnergyObjective : AdditiveCost {
   Cost heuristic(const std::array<double, D>& a, const std::array<double, D>& b) const {
     double s = 0;
     for (int k = 0; k < D; ++k) s += (b[k] - a[k]) * (b[k] - a[k]);
-    return {params.epsilon * std::sqrt(s)};
+    // Slightly below epsilon * length, so that rounding never lifts it above the
+    // exact cost (which adds the same term to a sum of non-negative steps).
+    return {params.epsilon * std::sqrt(s) * (1 - 1e-12)};
   }
 };
 

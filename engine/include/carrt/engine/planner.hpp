@@ -556,6 +556,7 @@ class Planner {
     } else {
       for (std::size_t i = 0; i < count; ++i) {
         double total = 0;
+        if (!ok[i]) continue;  // +inf below; exact edge costs are too dear to waste on it
         for (std::size_t j = 1; j < n; ++j) {
           State a, b;
           std::copy(&pts[(i * n + j - 1) * D], &pts[(i * n + j) * D], a.begin());

@@ -52,7 +52,7 @@ enum class ArmEnergyModel { Abs, MechanicalWork };
 struct ArmEnergyParams {
   ArmEnergyModel model = ArmEnergyModel::Abs;
   double epsilon = 0.01;  // J per radian of joint-space length
-  double step = 0.01;     // rad: the integration step along the motion (at most this, equal steps)
+  double step = 0.02;     // rad: the integration step along the motion (at most this, equal steps)
 };
 
 /// Energy in joules of the straight motion a -> b of `n_arms` arms, state

@@ -1,0 +1,78 @@
+// Nao arm kernels (docs/arm.md): forward kinematics with gravity torques, the
+// energy of one joint-space edge (abs and mw models) and the configuration
+// collision check of the dual-arm hand-over scenario, all per call on one thread.
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "carrt/engine/arm_problem.hpp"
+#include "carrt/kernels/nao_arm.hpp"
+#include "carrt/kernels/rng.hpp"
+
+namespace {
+
+using namespace carrt;
+using kernels::ArmEnergyModel;
+using kernels::ArmSide;
+
+std::vector<std::array<double, 10>> random_states(std::size_t n) {
+  kernels::Rng rng(5);
+  const auto r = kernels::nao_arm_limits(ArmSide::Right), l = kernels::nao_arm_limits(ArmSide::Left);
+  std::vector<std::array<double, 10>> out(n);
+  for (auto& q : out)
+    for (std::size_t j = 0; j < 5; ++j) {
+      q[j] = rng.uniform(r.lo[j], r.hi[j]);
+      q[5 + j] = rng.uniform(l.lo[j], l.hi[j]);
+    }
+  return out;
+}
+
+void BM_ArmTorques(benchmark::State& state) {
+  const auto qs = random_states(256);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(kernels::nao_arm_torques(ArmSide::Right, qs[i++ & 255].data()));
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_ArmTorques);
+
+// One 10-D edge of joint-space length 0.5 rad (25 steps of 0.02 rad per arm).
+template <ArmEnergyModel M>
+void BM_ArmEdgeEnergy(benchmark::State& state) {
+  const auto qs = random_states(256);
+  std::vector<std::array<double, 10>> to(qs.size());
+  for (std::size_t k = 0; k < qs.size(); ++k) {
+    double d = 0;
+    for (std::size_t j = 0; j < 10; ++j) d += (qs[(k + 1) & 255][j] - qs[k][j]) * (qs[(k + 1) & 255][j] - qs[k][j]);
+    for (std::size_t j = 0; j < 10; ++j) to[k][j] = qs[k][j] + (qs[(k + 1) & 255][j] - qs[k][j]) * 0.5 / std::sqrt(d);
+  }
+  const ArmSide sides[2] = {ArmSide::Right, ArmSide::Left};
+  kernels::ArmEnergyParams p;
+  p.model = M;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ & 255;
+    benchmark::DoNotOptimize(kernels::arm_edge_energy(sides, 2, qs[k].data(), to[k].data(), p));
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_ArmEdgeEnergy<ArmEnergyModel::Abs>)->Name("BM_ArmEdgeEnergy/abs");
+BENCHMARK(BM_ArmEdgeEnergy<ArmEnergyModel::MechanicalWork>)->Name("BM_ArmEdgeEnergy/mw");
+
+void BM_ArmCollision(benchmark::State& state) {
+  const std::vector<spatial::Box3> boxes = {{{0.12, -0.30, -0.02}, {0.40, 0.30, 0.0}},
+                                            {{0.10, -0.13, 0.0}, {0.30, -0.085, 0.07}}};
+  const ArmCollisionModel model({ArmSide::Right, ArmSide::Left}, boxes, {});
+  const auto qs = random_states(256);
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(model.collides(qs[i++ & 255].data()));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_ArmCollision);
+
+}  // namespace
+
+BENCHMARK_MAIN();
