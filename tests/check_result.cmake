@@ -27,3 +27,8 @@ endfunction()
 
 plan_and_check(p1o-s2.json carrt-w check_p1o.json)
 plan_and_check(p2-s3.json carrt-m check_p2.json)
+# Nao arms (P3): one single-arm and one dual-arm scenario, checked with the checker's
+# own arm model (tools/nao_arm.py): limits, collisions, energy.
+plan_and_check(p3-s1-1arm.json rrtstar check_p3_s1_1arm.json)
+plan_and_check(p3-s2-2arm.json carrt-w check_p3_s2_2arm.json)
+plan_and_check(p3-toy-2arm.json rrt check_p3_toy_2arm.json)

@@ -2,6 +2,8 @@
 // errors), the bilinear map (exact at grid points, clamped outside), the "gp"
 // map (reproducible, rescaled to its range), and the shipped scenarios.
 #include <gtest/gtest.h>
+
+#include <variant>
 #include <unistd.h>
 
 #include <cmath>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "carrt/engine/errors.hpp"
+#include "carrt/engine/arm_scenario.hpp"
 #include "carrt/engine/scenario.hpp"
 #include "test_support.hpp"
 
@@ -324,6 +327,7 @@ TEST_F(ScenarioTest, ShippedScenariosLoad) {
   for (const auto& e : fs::directory_iterator(CARRT_SCENARIO_DIR)) {
     if (e.path().extension() != ".json") continue;
     SCOPED_TRACE(e.path().string());
+    if (std::holds_alternative<ArmScenario>(load_any_scenario(e.path()))) continue;  // arm_test.cc, shipped_scenarios_test.cc
     PlaneScenario s;
     ASSERT_NO_THROW(s = load_scenario(e.path()));
     EXPECT_EQ(s.name, e.path().stem().string());

@@ -16,9 +16,11 @@
 #include <map>
 #include <ostream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "carrt/engine/api.hpp"
+#include "carrt/kernels/nao_arm.hpp"
 #include "test_support.hpp"
 
 namespace carrt {
@@ -43,11 +45,23 @@ void PrintTo(const ShippedCase& c, std::ostream* os) {
   *os << c.scenario_file.filename().string() << " " << c.planner;
 }
 
-std::vector<fs::path> shipped_scenario_files() {
+// Arm scenarios ("space": {"type": "nao_arms"}) have their own block at the end.
+bool is_arm_file(const fs::path& file) {
+  return std::holds_alternative<ArmScenario>(load_any_scenario(file));
+}
+
+std::vector<fs::path> all_json_files() {
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(CARRT_SCENARIO_DIR))
     if (entry.is_regular_file() && entry.path().extension() == ".json") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::vector<fs::path> shipped_scenario_files() {
+  std::vector<fs::path> files;
+  for (const auto& f : all_json_files())
+    if (f.filename().string().rfind("p3-", 0) != 0 || !is_arm_file(f)) files.push_back(f);
   return files;
 }
 
@@ -156,6 +170,62 @@ INSTANTIATE_TEST_SUITE_P(CarrtW, ShippedScenarioTwoThreads, testing::ValuesIn(al
 // Guards against a silently empty parameter list (a wrong CARRT_SCENARIO_DIR).
 TEST(ShippedScenarios, directory_holds_scenarios) {
   EXPECT_FALSE(shipped_scenario_files().empty()) << "no *.json in " << CARRT_SCENARIO_DIR;
+}
+
+// ---- Arm scenarios (P3): every shipped p3-*.json with rrt, rrtstar and carrt-w ----
+// Valid (limits, collisions at the checking resolution), the exact cost of the path
+// (check_path) and close to a recomputation with ten times finer energy steps,
+// reproducible. tests/check_result.cmake holds CLI results against the independent
+// Python model as well. carrt-w runs with ce_threshold 3
+// (the settings of docs/results.md), so that its CE extensions fire in joint space;
+// carrt-w uses half the CE samples and iterations here to keep the test short.
+constexpr std::uint64_t kArmIterations = 2000;
+
+std::vector<ShippedCase> arm_cases() {
+  std::vector<ShippedCase> cases;
+  for (const auto& f : all_json_files())
+    if (f.filename().string().rfind("p3-", 0) == 0 && is_arm_file(f))
+      for (const char* planner : {"rrt", "rrtstar", "carrt-w"}) cases.push_back({f, planner});
+  return cases;
+}
+
+PlanResult plan_arm(const ArmScenario& s, const std::string& planner) {
+  PlannerSettings settings;
+  settings.seed = kSeed;
+  settings.time_limit_s = kTimeLimitS;
+  settings.max_iterations = kArmIterations;
+  settings.threads = 1;
+  settings.range = 1.0;
+  settings.ce_threshold = 3.0;
+  settings.ce_samples = 50;
+  settings.ce_iterations = 5;
+  return plan(s, parse_planner_kind(planner), settings);
+}
+
+class ShippedArmScenario : public testing::TestWithParam<ShippedCase> {};
+
+TEST_P(ShippedArmScenario, solves_validly_and_reproducibly) {
+  const ArmScenario s = std::get<ArmScenario>(load_any_scenario(GetParam().scenario_file));
+  const PlanResult r = plan_arm(s, GetParam().planner);
+  ASSERT_TRUE(r.solved) << "no solution after " << r.stats.iterations << " iterations";
+  for (const auto& q : r.path) ASSERT_EQ(q.size(), s.dim());
+  const PathCheck check = check_path(s, r.path);
+  ASSERT_TRUE(check.valid) << check.problem;
+  EXPECT_LE(rel_diff(r.cost, check.cost), 1e-9) << "reported " << r.cost << ", check_path " << check.cost;
+  ArmScenario fine = s;
+  fine.energy.step = s.energy.step / 10;
+  const PathCheck fine_check = check_path(fine, r.path);
+  ASSERT_TRUE(fine_check.valid);
+  EXPECT_LE(rel_diff(r.cost, fine_check.cost), 0.01) << "reported " << r.cost << ", fine steps " << fine_check.cost;
+  ASSERT_FALSE(r.trace.empty());
+  EXPECT_EQ(r.trace.back().cost, r.cost);
+  expect_same_result(r, plan_arm(s, GetParam().planner));
+}
+
+INSTANTIATE_TEST_SUITE_P(ArmPlanners, ShippedArmScenario, testing::ValuesIn(arm_cases()), case_name);
+
+TEST(ShippedScenarios, directory_holds_every_arm_scenario) {
+  EXPECT_EQ(arm_cases().size(), 6u * 3u) << "expected toy, s1 and s2, each with 1 and 2 arms";
 }
 
 }  // namespace

@@ -23,6 +23,14 @@ Cost definitions (bilinear grid, clamped to the edge outside its bounds):
                    a step costs max(0, m g dh + mu m g ds + 0.5 rho area cd v^2 ds3)
                    + epsilon ds, g = 9.81, ds3 = sqrt(ds^2 + dh^2).
 
+Arm scenarios ("space": {"type": "nao_arms"}, docs/arm.md) are checked with
+the independent model of tools/nao_arm.py: every path point is a joint vector
+of 5 angles per moving arm within the joint limits; every segment is
+collision-free (capsules against the body, the boxes, the other and the fixed
+arms) at the points n = ceil(|b - a| / 0.02) equal steps apart; the energy is
+recomputed with steps of at most 0.002 rad ("abs": trapezoid rule on |tau_j|
+per joint; "mw": positive increments of V) plus epsilon * length.
+
 Prints one line, `OK ...` or `FAIL: <reason>`. Exit status: 0 OK, 1 FAIL,
 2 bad arguments or unreadable input, 3 scenario kind this tool cannot check
 (Gaussian-process maps, which are generated inside the engine).
@@ -34,6 +42,9 @@ import math
 import os
 import sys
 from fractions import Fraction
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import nao_arm  # noqa: E402  (the arm model, standard library only)
 
 START_TOL = 1e-9
 SIMPSON_MAX_STEP = 1e-3
@@ -174,6 +185,8 @@ def load_scenario(path):
     s.name = j.get("name", "unnamed")
     space = field(j, "space", "")
     stype = field(space, "type", "space")
+    if stype == "nao_arms":
+        return load_arm_scenario(j)
     if stype != "plane":
         raise Unsupported("space type '%s' (only \"plane\" is supported)" % stype)
     s.bounds = bounds2(field(space, "bounds", "space"), "space.bounds")
@@ -392,6 +405,8 @@ def check(s, result, tolerance):
         raise CheckFailed("the result is not a JSON object")
     if "scenario" in result and result["scenario"] != s.name:
         raise CheckFailed("result is for scenario '%s', not '%s'" % (result["scenario"], s.name))
+    if getattr(s, "kind", "plane") == "arm":
+        return check_arm(s, result, tolerance)
     solved = result.get("solved")
     if not isinstance(solved, bool):
         raise CheckFailed("\"solved\" is missing or not a boolean")
@@ -436,6 +451,121 @@ def check(s, result, tolerance):
         raise CheckFailed("%s exceeds the tolerance %g" % (summary, tolerance))
     check_trace(result, cost)
     return "OK " + summary
+
+
+# ------------------------------------------------------------------ arms ----
+
+ARM_COLLISION_STEP = 0.02  # rad, the engine's documented checking resolution
+ARM_ENERGY_STEP = 0.002    # rad, ten times finer than the engine's 0.02
+
+
+def load_arm_scenario(j):
+    """The fields of an arm scenario this checker needs (the engine's loader
+    validated the file; here only what is used is read, strictly)."""
+    s = Scenario()
+    s.kind = "arm"
+    s.name = j.get("name", "unnamed")
+    space = field(j, "space", "")
+    s.arms = list(field(space, "arms", "space"))
+    if not s.arms or any(a not in ("right", "left") for a in s.arms):
+        raise InputProblem("scenario field 'space.arms': must name \"right\" and/or \"left\"")
+    s.fixed = [(f["arm"], [float(v) for v in f["q"]]) for f in space.get("fixed_arms", [])]
+    dim = 5 * len(s.arms)
+    s.start = [number(v, "start") for v in field(j, "start", "")]
+    goal = field(j, "goal", "")
+    s.goal_center = [number(v, "goal.center") for v in field(goal, "center", "goal")]
+    s.goal_radius = number(field(goal, "radius", "goal"), "goal.radius")
+    if len(s.start) != dim or len(s.goal_center) != dim:
+        raise InputProblem("scenario fields 'start' and 'goal.center': need %d joint angles" % dim)
+    s.boxes = []
+    for i, o in enumerate(j.get("obstacles", [])):
+        if o.get("type") != "box":
+            raise Unsupported("obstacle %d is not a box" % i)
+        s.boxes.append((tuple(float(v) for v in o["min"]), tuple(float(v) for v in o["max"])))
+    cost = field(j, "cost", "")
+    if cost.get("type") != "arm_energy":
+        raise InputProblem("scenario field 'cost.type': expected \"arm_energy\"")
+    s.model = cost.get("model", "abs")
+    if s.model not in ("abs", "mw"):
+        raise InputProblem("scenario field 'cost.model': expected \"abs\" or \"mw\"")
+    s.epsilon = number_or(cost, "epsilon", "cost", 0.01)
+    return s
+
+
+def arm_energy(s, a, b):
+    length = math.sqrt(sum((y - x) ** 2 for x, y in zip(a, b)))
+    if length == 0:
+        return 0.0
+    n = max(1, math.ceil(length / ARM_ENERGY_STEP))
+    points = [[x + (y - x) * k / n for x, y in zip(a, b)] for k in range(n + 1)]
+    energy = 0.0
+    if s.model == "abs":
+        for i, side in enumerate(s.arms):
+            dq = [abs(b[5 * i + j] - a[5 * i + j]) / n for j in range(5)]
+            prev = None
+            for q in points:
+                tau = [abs(t) for t in nao_arm.torques(side, q[5 * i:5 * i + 5])]
+                if prev is not None:
+                    energy += sum(0.5 * (tau[j] + prev[j]) * dq[j] for j in range(5))
+                prev = tau
+    else:
+        prev = None
+        for q in points:
+            v = sum(nao_arm.potential(side, q[5 * i:5 * i + 5]) for i, side in enumerate(s.arms))
+            if prev is not None:
+                energy += max(0.0, v - prev)
+            prev = v
+    return energy + s.epsilon * length
+
+
+def check_arm(s, result, tolerance):
+    dim = 5 * len(s.arms)
+    solved = result.get("solved")
+    if not isinstance(solved, bool):
+        raise CheckFailed("\"solved\" is missing or not a boolean")
+    if "path" not in result or not isinstance(result["path"], list):
+        raise CheckFailed("result has no \"path\" array")
+    path = []
+    for i, p in enumerate(result["path"]):
+        if not isinstance(p, list) or len(p) != dim or not all(as_number(c) for c in p):
+            raise CheckFailed("path point %d is not a vector of %d finite joint angles" % (i, dim))
+        path.append([float(c) for c in p])
+    if not solved:
+        if path:
+            raise CheckFailed("not solved, but the path has %d points" % len(path))
+        return "OK not solved: path is empty (planner %s)" % result.get("planner", "?")
+    if not as_number(result.get("cost")):
+        raise CheckFailed("solved, but \"cost\" is not a finite number")
+    cost = float(result["cost"])
+    if not path:
+        raise CheckFailed("solved, but the path is empty")
+    if math.dist(path[0], s.start) > START_TOL:
+        raise CheckFailed("path does not start at the start")
+    if math.dist(path[-1], s.goal_center) > s.goal_radius:
+        raise CheckFailed("path ends %.6g rad from the goal centre, outside the radius %g"
+                          % (math.dist(path[-1], s.goal_center), s.goal_radius))
+    for i, q in enumerate(path):
+        for a, side in enumerate(s.arms):
+            for j, (lo, hi) in enumerate(nao_arm.LIMITS[side]):
+                if not lo <= q[5 * a + j] <= hi:
+                    raise CheckFailed("path point %d: %s joint %s = %r is outside [%r, %r]"
+                                      % (i, side, nao_arm.JOINTS[j], q[5 * a + j], lo, hi))
+    for i in range(1, len(path)):
+        a, b = path[i - 1], path[i]
+        n = max(1, math.ceil(math.dist(a, b) / ARM_COLLISION_STEP))
+        for k in range(n + 1):
+            q = [x + (y - x) * k / n for x, y in zip(a, b)]
+            hit = nao_arm.configuration_collision(s.arms, q, s.boxes, s.fixed)
+            if hit:
+                raise CheckFailed("segment %d collides at step %d of %d: %s" % (i - 1, k, n, hit))
+    recomputed = sum(arm_energy(s, path[i - 1], path[i]) for i in range(1, len(path)))
+    diff = rel_diff(cost, recomputed)
+    summary = "cost reported=%.12g recomputed=%.12g rel_diff=%.3g" % (cost, recomputed, diff)
+    if not diff <= tolerance:
+        raise CheckFailed("%s exceeds the tolerance %g" % (summary, tolerance))
+    check_trace(result, cost)
+    return "OK " + summary
+
 
 
 class ArgParser(argparse.ArgumentParser):
