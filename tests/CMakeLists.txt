@@ -69,7 +69,8 @@ foreach(py ${Python3_EXECUTABLE} /usr/bin/python3)
   endif()
 endforeach()
 if(carrt_render_python)
-  foreach(case plan png png-custom-size svg unsolved other-scenario path-3d missing-path malformed cli)
+  foreach(case plan png png-custom-size svg unsolved other-scenario path-3d missing-path malformed cli
+               arm-png arm-wrong-dimension arm-missing-path)
     add_test(NAME render_${case}
              COMMAND ${carrt_render_python} ${CMAKE_CURRENT_SOURCE_DIR}/render_test.py ${case}
                      --carrt $<TARGET_FILE:carrt>

@@ -24,7 +24,10 @@ DEFAULT_SIZE = (900, 890)
 
 
 CASES = ("plan", "png", "png_custom_size", "svg", "unsolved", "other_scenario", "path_3d",
-         "missing_path", "malformed", "cli")
+         "missing_path", "malformed", "cli", "arm_png", "arm_wrong_dimension", "arm_missing_path")
+# Arm pictures (tools/render_arm.py): a dual-arm plan, 1000 x 800 px by default.
+ARM_SCENARIO = "scenarios/p3-s2-2arm.json"
+ARM_SIZE = (1000, 800)
 
 
 class Failed(Exception):
@@ -55,6 +58,8 @@ class Case:
         self.scenario = os.path.join(a.source_dir, SCENARIO)
         self.result = os.path.join(a.work_dir, "p1o-s2-result.json")
         self.tree = os.path.join(a.work_dir, "p1o-s2-tree.json")
+        self.arm_scenario = os.path.join(a.source_dir, ARM_SCENARIO)
+        self.arm_result = os.path.join(a.work_dir, "p3-s2-2arm-result.json")
 
     def out(self, name):
         """A fresh output path; names are distinct per case, as CTest may run cases in parallel."""
@@ -99,6 +104,12 @@ class Case:
         with open(self.result, encoding="utf-8") as f:
             if not json.load(f)["solved"]:
                 raise Failed("500 iterations on %s found no path" % SCENARIO)
+        p = run([self.a.carrt, "plan", self.arm_scenario, "--planner", "rrtstar", "--iterations", "1000",
+                 "--time", "100", "--seed", "1", "--threads", "1", "--quiet", "--out", self.arm_result])
+        self.expect_ok(p)
+        with open(self.arm_result, encoding="utf-8") as f:
+            if not json.load(f)["solved"]:
+                raise Failed("1000 iterations on %s found no path" % ARM_SCENARIO)
 
     def png(self):
         out = self.out("plan.png")
@@ -168,6 +179,43 @@ class Case:
         self.expect_rejected(run([self.a.carrt, "render", self.scenario, bad, "--out", self.out("cli-bad.png")],
                                  env=env), "elsewhere")
         self.expect_rejected(run([self.a.carrt, "render", self.scenario, self.result], env=env), "--out")
+
+    def modified_arm_result(self, name, change):
+        with open(self.arm_result, encoding="utf-8") as f:
+            r = json.load(f)
+        change(r)
+        path = os.path.join(self.a.work_dir, name)
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(r, f)
+        return path
+
+    def render_arm(self, result, out, *extra):
+        return run([sys.executable, self.a.render, self.arm_scenario, result, "--out", out] + list(extra))
+
+    def arm_png(self):
+        out = self.out("arm.png")
+        p = self.render_arm(self.arm_result, out)
+        self.expect_ok(p)
+        if png_size(out) != ARM_SIZE:
+            raise Failed("%s is %dx%d pixels, expected %dx%d" % ((out,) + png_size(out) + ARM_SIZE))
+        if os.path.getsize(out) < 20000:
+            raise Failed("%s is suspiciously small (%d bytes)" % (out, os.path.getsize(out)))
+        env = dict(os.environ, CARRT_PYTHON=sys.executable)
+        out = self.out("arm-cli.png")
+        self.expect_ok(run([self.a.carrt, "render", self.arm_scenario, self.arm_result, "--out", out,
+                            "--width", "800", "--height", "600"], env=env))
+        if png_size(out) != (800, 600):
+            raise Failed("carrt render wrote %dx%d pixels, expected 800x600" % png_size(out))
+
+    def arm_wrong_dimension(self):
+        bad = self.modified_arm_result("arm-5d.json", lambda r: r.update(path=[q[:5] for q in r["path"]]))
+        self.expect_rejected(self.render_arm(bad, self.out("arm-5d.png")), "path[0]", "10 joint angles")
+        # A plane result drawn on an arm scenario: other name, and 2-D points.
+        self.expect_rejected(self.render_arm(self.result, self.out("arm-plane.png")), "p1o-s2", "p3-s2-2arm")
+
+    def arm_missing_path(self):
+        bad = self.modified_arm_result("arm-no-path.json", lambda r: r.pop("path"))
+        self.expect_rejected(self.render_arm(bad, self.out("arm-no-path.png")), "'path'", "missing")
 
 
 def main():

@@ -481,6 +481,17 @@ def draw(s, grid, r, tree, out, user_title, width, height):
     print("wrote %s (%s): %s; %s" % (out, size, head, details.replace("$_e$", "_e")))
 
 
+def is_arm_scenario(path):
+    """True for a readable scenario whose space.type is "nao_arms"; anything else
+    (also an unreadable file) takes the 2-D path, which reports the problem."""
+    try:
+        with open(path, "r", encoding="utf-8") as f:
+            j = json.load(f)
+        return isinstance(j, dict) and isinstance(j.get("space"), dict) and j["space"].get("type") == "nao_arms"
+    except (OSError, ValueError, UnicodeDecodeError):
+        return False
+
+
 def main(argv):
     ap = argparse.ArgumentParser(prog=PROG, description="Draw a carrt plan (map, obstacles, path, trees).")
     ap.add_argument("scenario", help="scenario JSON file")
@@ -491,6 +502,12 @@ def main(argv):
     ap.add_argument("--width", type=int, default=DEFAULT_WIDTH, help="picture width in pixels")
     ap.add_argument("--height", type=int, help="picture height in pixels (default: from the map's aspect)")
     a = ap.parse_args(argv)
+    if is_arm_scenario(a.scenario):  # Nao arm scenarios: tools/render_arm.py (docs/arm.md)
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import render_arm
+        if a.width == DEFAULT_WIDTH and "--width" not in argv:
+            a.width = None
+        return render_arm.main(a, import_plotting, fail)
     try:
         if os.path.splitext(a.out)[1].lower() not in (".png", ".svg"):
             raise InputProblem("--out: '%s' must end in .png or .svg" % a.out)
