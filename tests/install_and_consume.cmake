@@ -23,7 +23,7 @@ file(REMOVE_RECURSE "${WORK_DIR}")
 
 run("cmake --install" "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --config "${BUILD_TYPE}" --prefix "${prefix}")
 foreach(f ${INCLUDEDIR}/carrt/engine/api.hpp ${INCLUDEDIR}/carrt/spatial/collision2d.hpp
-          ${INCLUDEDIR}/carrt/kernels/grid.hpp ${LIBDIR}/libcarrt_engine.a ${LIBDIR}/libcarrt_spatial.a
+          ${INCLUDEDIR}/carrt/kernels/grid.hpp ${INCLUDEDIR}/carrt/engine/arm_scenario.hpp ${DATADIR}/carrt/render_arm.py ${LIBDIR}/libcarrt_engine.a ${LIBDIR}/libcarrt_spatial.a
           ${LIBDIR}/libcarrt_kernels.a ${BINDIR}/carrt ${DATADIR}/carrt/render.py
           ${LIBDIR}/cmake/carrt/carrtConfig.cmake ${LIBDIR}/cmake/carrt/carrtConfigVersion.cmake
           ${LIBDIR}/cmake/carrt/carrtTargets.cmake)
@@ -62,3 +62,8 @@ if(NOT run_output MATCHES "cost [0-9.]+, [0-9]+ points")
   message(FATAL_ERROR "unexpected output of in_memory_costmap:\n${run_output}")
 endif()
 message(STATUS "in_memory_costmap:\n${run_output}")
+run("running the arm example" "${build}/arm_planner" 600)
+if(NOT run_output MATCHES "energy [0-9.]+ J \\(check [0-9.]+, valid\\), [0-9]+ joint vectors")
+  message(FATAL_ERROR "unexpected output of arm_planner:\n${run_output}")
+endif()
+message(STATUS "arm_planner:\n${run_output}")
