@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
@@ -193,6 +194,8 @@ TEST(ArmEnergy, ConvergesWithTheIntegrationStep) {
       for (int s = 0; s < 4; ++s) worst[s] = std::max(worst[s], std::abs(edge(model, a, b, 0.01, steps[s]) - ref) / ref);
     }
     SCOPED_TRACE(model == ArmEnergyModel::Abs ? "abs" : "mw");
+    std::printf("%s: worst relative error at steps 0.08 / 0.04 / 0.02 / 0.01 rad: %.2e / %.2e / %.2e / %.2e\n",
+                model == ArmEnergyModel::Abs ? "abs" : "mw", worst[0], worst[1], worst[2], worst[3]);
     for (int s = 1; s < 4; ++s) EXPECT_LT(worst[s], worst[s - 1]) << "step " << steps[s];
     EXPECT_LT(worst[2], 2e-3);  // the default step, 0.02 rad: within 0.2 % of the fine limit
   }
