@@ -37,15 +37,26 @@ double segment_segment_distance(const Eigen::Vector3d& p1, const Eigen::Vector3d
 /// at most 7 pieces is minimised in closed form. O(1), thread-safe.
 double segment_box_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Box3& box);
 
-/// Closed intersection tests (touching counts as a hit). O(1), thread-safe.
+/// True when the bounding box of capsule c, grown by margin, meets the box [lo, hi] (closed).
+inline bool capsule_boxes_overlap(const Capsule3& c, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                  double margin) {
+  const Eigen::Vector3d cmin = c.a.cwiseMin(c.b).array() - (c.radius + margin);
+  const Eigen::Vector3d cmax = c.a.cwiseMax(c.b).array() + (c.radius + margin);
+  return (cmin.array() <= hi.array()).all() && (lo.array() <= cmax.array()).all();
+}
+
+/// Closed intersection tests (touching counts as a hit). A bounding-box test
+/// first skips the exact distance for far-apart pairs (most of them, in the arm
+/// checks). O(1), thread-safe.
 inline bool capsule_hits_box(const Capsule3& c, const Box3& box) {
-  return segment_box_distance(c.a, c.b, box) <= c.radius;
+  return capsule_boxes_overlap(c, box.min, box.max, 0.0) && segment_box_distance(c.a, c.b, box) <= c.radius;
 }
 inline bool capsule_hits_sphere(const Capsule3& c, const Sphere3& s) {
   return point_segment_distance(s.center, c.a, c.b) <= c.radius + s.radius;
 }
 inline bool capsule_hits_capsule(const Capsule3& c, const Capsule3& d) {
-  return segment_segment_distance(c.a, c.b, d.a, d.b) <= c.radius + d.radius;
+  return capsule_boxes_overlap(c, d.a.cwiseMin(d.b), d.a.cwiseMax(d.b), d.radius) &&
+         segment_segment_distance(c.a, c.b, d.a, d.b) <= c.radius + d.radius;
 }
 
 }  // namespace carrt::spatial
