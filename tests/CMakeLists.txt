@@ -25,6 +25,7 @@ carrt_add_test(shipped_scenarios_test shipped_scenarios_test.cc)
 carrt_add_test(cli_errors_test cli_errors_test.cc)
 carrt_add_test(reference_test reference_test.cc)
 carrt_add_test(ce_sampling_test ce_sampling_test.cc)
+carrt_add_test(arm_test arm_test.cc)
 
 # The CLI's result file, held against the independent standard-library checker.
 find_package(Python3 COMPONENTS Interpreter)
@@ -69,7 +70,8 @@ foreach(py ${Python3_EXECUTABLE} /usr/bin/python3)
   endif()
 endforeach()
 if(carrt_render_python)
-  foreach(case plan png png-custom-size svg unsolved other-scenario path-3d missing-path malformed cli)
+  foreach(case plan png png-custom-size svg unsolved other-scenario path-3d missing-path malformed cli
+               arm-png arm-wrong-dimension arm-missing-path)
     add_test(NAME render_${case}
              COMMAND ${carrt_render_python} ${CMAKE_CURRENT_SOURCE_DIR}/render_test.py ${case}
                      --carrt $<TARGET_FILE:carrt>
