@@ -172,7 +172,7 @@ TEST(ShippedScenarios, directory_holds_scenarios) {
   EXPECT_FALSE(shipped_scenario_files().empty()) << "no *.json in " << CARRT_SCENARIO_DIR;
 }
 
-// ---- Arm scenarios (P3): every shipped p3-*.json with rrt, rrtstar and carrt-w ----
+// ---- Arm scenarios (P3): every shipped p3-*.json with rrt, rrtstar, carrt-w and the CE baselines ----
 // Valid (limits, collisions at the checking resolution), the exact cost of the path
 // (check_path) and close to a recomputation with ten times finer energy steps,
 // reproducible. tests/check_result.cmake holds CLI results against the independent
@@ -185,7 +185,7 @@ std::vector<ShippedCase> arm_cases() {
   std::vector<ShippedCase> cases;
   for (const auto& f : all_json_files())
     if (f.filename().string().rfind("p3-", 0) == 0 && is_arm_file(f))
-      for (const char* planner : {"rrt", "rrtstar", "carrt-w"}) cases.push_back({f, planner});
+      for (const char* planner : {"rrt", "rrtstar", "carrt-w", "scerrt", "tcerrt"}) cases.push_back({f, planner});
   return cases;
 }
 
@@ -225,7 +225,7 @@ TEST_P(ShippedArmScenario, solves_validly_and_reproducibly) {
 INSTANTIATE_TEST_SUITE_P(ArmPlanners, ShippedArmScenario, testing::ValuesIn(arm_cases()), case_name);
 
 TEST(ShippedScenarios, directory_holds_every_arm_scenario) {
-  EXPECT_EQ(arm_cases().size(), 6u * 3u) << "expected toy, s1 and s2, each with 1 and 2 arms";
+  EXPECT_EQ(arm_cases().size(), 6u * 5u) << "expected toy, s1 and s2, each with 1 and 2 arms";
 }
 
 }  // namespace
