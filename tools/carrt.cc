@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "bench_runner.hpp"
 #include "carrt/engine/api.hpp"
 #include "carrt/engine/reference.hpp"
 #include "carrt/kernels/rng.hpp"
@@ -359,6 +360,13 @@ int main(int argc, char** argv) {
   render->add_option("--height", ro.height, "PNG height in pixels (default: from the map's aspect ratio)");
   render->footer("Runs python3 (or $CARRT_PYTHON) with matplotlib. Exit code 2: bad or mismatched input.");
 
+  carrt::bench::CliOptions bo;
+  auto* bench = app.add_subcommand("bench",
+                                   "Benchmark suite: scenarios x planners x seeds, one solve per job with checkpoints at "
+                                   "every deadline; rows, summary and OMPL logs in --out (docs/benchmarks.md)");
+  carrt::bench::add_cli_options(*bench, bo);
+  bench->footer("Exit codes: 0 done, 2 bad input, 3 stopped early (--stop-after; continue with --resume).");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -369,6 +377,7 @@ int main(int argc, char** argv) {
     if (*plan) return run_plan(po);
     if (*gen) return run_gen(go);
     if (*reference) return run_reference(refo);
+    if (*bench) return carrt::bench::run_cli(bo, {});
     if (*render) {
       ro.has_tree = tree_opt->count() > 0;
       ro.has_title = title_opt->count() > 0;
