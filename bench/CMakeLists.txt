@@ -11,3 +11,25 @@ endfunction()
 carrt_add_benchmark(planner_bench planner_bench.cc)
 carrt_add_benchmark(kernels_bench kernels_bench.cc)
 carrt_add_benchmark(kdtree_bench kdtree_bench.cc)
+
+# OMPL side by side (optional): carrt_ompl runs `carrt bench` with OMPL's RRT*,
+# Informed RRT*, BIT* and T-RRT next to the carrt planners. Built only when
+# find_package(ompl) succeeds (Debian: libompl-dev; tools/install-deps.sh --bench).
+find_package(ompl QUIET)
+if(ompl_FOUND OR OMPL_FOUND)
+  add_executable(carrt_ompl ompl_side_by_side.cc)
+  target_include_directories(carrt_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(carrt_ompl PRIVATE carrt_bench ${OMPL_LIBRARIES})
+  if(CARRT_BUILD_TESTS)
+    # Smoke run: every OMPL planner and one carrt planner, one seed, 0.2 s, on a P1 and a P2 scenario.
+    add_test(NAME carrt_ompl_smoke
+             COMMAND carrt_ompl bench --no-progress --out ${CMAKE_CURRENT_BINARY_DIR}/ompl_smoke --seeds 1
+                     --deadlines 0.05,0.2 --jobs 2
+                     --planners ompl-rrtstar,ompl-informed-rrtstar,ompl-bitstar,ompl-trrt,carrt-w
+                     --scenarios ${PROJECT_SOURCE_DIR}/scenarios/shared/p1o-s2.json
+                                 ${PROJECT_SOURCE_DIR}/scenarios/toy-valley.json)
+    set_tests_properties(carrt_ompl_smoke PROPERTIES TIMEOUT 120)
+  endif()
+else()
+  message(STATUS "carrt: carrt_ompl not built (no OMPL; apt-get install libompl-dev, or tools/install-deps.sh --bench)")
+endif()

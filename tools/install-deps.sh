@@ -9,6 +9,13 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
   python3 python3-matplotlib python3-numpy
 )
+# --bench: also what the benchmark suite's OMPL side by side needs (carrt_ompl):
+# OMPL 1.5.2, ompl_benchmark_statistics (ompl-demos), and the Boost libraries whose
+# .so links Debian's omplConfig.cmake names without depending on them.
+if [ "${1:-}" = "--bench" ]; then
+  shift
+  packages+=(libompl-dev ompl-demos libboost-serialization-dev libboost-filesystem-dev libboost-system-dev)
+fi
 [ "$#" -gt 0 ] && packages+=("$@")
 
 missing=()
