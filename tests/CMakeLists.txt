@@ -85,3 +85,7 @@ else()
   message(STATUS "carrt: rendering tests skipped (no python3 with matplotlib and numpy; "
                  "apt-get install python3-matplotlib python3-numpy)")
 endif()
+
+# The benchmark runner (tools/bench_runner.cc, `carrt bench`).
+carrt_add_test(bench_runner_test bench_runner_test.cc)
+target_link_libraries(bench_runner_test PRIVATE carrt_bench)

@@ -378,7 +378,9 @@ JobOutput run_carrt_job(const PreparedScenario& s, const Suite& suite, const Job
   if (r.solved) {
     const PathCheck check = check_path(s.scenario, r.path);
     o.path_valid = check.valid;
-    o.cost = check.valid ? check.cost : kInf;
+    // The planner's cost (the one its trace and checkpoints hold), verified below
+    // against the independent sum of check_path.
+    o.cost = check.valid ? r.cost : kInf;
     o.path_length = path_length(r.path);
     // The planner's cost is exact; a disagreement beyond rounding is a bug worth stopping for.
     if (!check.valid || std::abs(check.cost - r.cost) > 1e-6 * std::max(1.0, r.cost))

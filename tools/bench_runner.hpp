@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "carrt/engine/errors.hpp"
 #include "carrt/engine/result.hpp"
 #include "carrt/engine/scenario.hpp"
 #include "carrt/engine/settings.hpp"
@@ -95,7 +96,7 @@ struct JobOutput {
   std::vector<DeadlineRow> rows;  // one per suite deadline, in order
   std::vector<TraceEntry> trace;  // strict improvements of the best cost
   bool solved = false;            // final state
-  double cost = kInf;             // final cost, recomputed with check_path
+  double cost = kInf;             // final cost (carrt: the planner's, checked with check_path; OMPL: recomputed)
   bool path_valid = false;        // check_path accepted the final path
   double path_length = 0;         // metres
   std::uint64_t iterations = 0;
