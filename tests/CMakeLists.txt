@@ -89,3 +89,19 @@ endif()
 # The benchmark runner (tools/bench_runner.cc, `carrt bench`).
 carrt_add_test(bench_runner_test bench_runner_test.cc)
 target_link_libraries(bench_runner_test PRIVATE carrt_bench)
+# `carrt bench` end to end: a tiny iteration-bounded suite (outputs, OMPL logs read by
+# ompl_benchmark_statistics when installed, figures) and a sweep killed with SIGKILL
+# and resumed (tests/bench_e2e_test.py).
+if(Python3_Interpreter_FOUND)
+  set(carrt_bench_python ${Python3_EXECUTABLE})
+  if(carrt_render_python)
+    set(carrt_bench_python ${carrt_render_python})  # with matplotlib: the figures are checked too
+  endif()
+  foreach(case quick-like kill)
+    add_test(NAME bench_e2e_${case}
+             COMMAND ${carrt_bench_python} ${CMAKE_CURRENT_SOURCE_DIR}/bench_e2e_test.py ${case}
+                     --carrt $<TARGET_FILE:carrt> --source-dir ${PROJECT_SOURCE_DIR}
+                     --work-dir ${CMAKE_CURRENT_BINARY_DIR}/bench_e2e)
+    set_tests_properties(bench_e2e_${case} PROPERTIES TIMEOUT 300)
+  endforeach()
+endif()

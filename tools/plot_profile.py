@@ -17,6 +17,16 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+def twin_share_axis(ax, x, share, **style):
+    """Draws the share of long (CE) extensions on a right-hand axis of `ax` (0..1),
+    the red curve of Fig. 7; also used by tools/plot_bench.py."""
+    twin = ax.twinx()
+    twin.plot(x, share, color=style.pop("color", "tab:red"), **style)
+    twin.set_ylabel("share of long (CE) extensions", color="tab:red")
+    twin.set_ylim(0, 1)
+    return twin
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("result")
@@ -56,10 +66,7 @@ def main():
     ax2.plot(verts, per_it, color="black", label="µs per iteration")
     ax2.set_xlabel("vertices of T_e")
     ax2.set_ylabel("µs per iteration")
-    ax3 = ax2.twinx()
-    ax3.plot(verts, long_share, color="tab:red", label="long-extension share")
-    ax3.set_ylabel("share of long (CE) extensions", color="tab:red")
-    ax3.set_ylim(0, 1)
+    twin_share_axis(ax2, verts, long_share, label="long-extension share")
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)
     print(a.out)
