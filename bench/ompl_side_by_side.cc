@@ -47,7 +47,8 @@ using carrt::bench::JobKey;
 using carrt::bench::JobOutput;
 using carrt::bench::kInf;
 
-const std::vector<std::string> kPlanners = {"ompl-rrtstar", "ompl-informed-rrtstar", "ompl-bitstar", "ompl-trrt"};
+const std::vector<std::string> kPlanners = {"ompl-rrtstar", "ompl-informed-rrtstar", "ompl-bitstar",
+                                            "ompl-trrt"};
 
 Point2 point_of(const ob::State* s) {
   const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
@@ -77,7 +78,8 @@ class ExactMotion : public ob::MotionValidator {
   }
   // The last valid state along the motion, found at 1 cm steps (used by planners
   // that extend as far as possible; none of the four benchmarked ones do).
-  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
     if (checkMotion(s1, s2)) return true;
     const Point2 a = point_of(s1), b = point_of(s2);
     const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
@@ -106,10 +108,12 @@ class ExactMotion : public ob::MotionValidator {
 template <class P>
 class ExactObjective : public ob::OptimizationObjective {
  public:
-  ExactObjective(const ob::SpaceInformationPtr& si, const P& p) : ob::OptimizationObjective(si), p_(p) {
+  ExactObjective(const ob::SpaceInformationPtr& si, const P& p)
+      : ob::OptimizationObjective(si), p_(p) {
     description_ = "carrt exact edge cost";
     c_min_ = p_.objective.heuristic(Point2{0, 0}, Point2{1, 0}).value;
-    setCostThreshold(ob::Cost(-std::numeric_limits<double>::infinity()));  // never "good enough": run to the budget
+    setCostThreshold(ob::Cost(
+        -std::numeric_limits<double>::infinity()));  // never "good enough": run to the budget
     const Point2 c = p_.goal_center;
     const double r = p_.goal_radius, cm = c_min_;
     setCostToGoHeuristic([c, r, cm](const ob::State* s, const ob::Goal*) {
@@ -140,7 +144,8 @@ class ExactObjective : public ob::OptimizationObjective {
 // The goal disc, sampleable (RRT*'s goal bias and BIT*'s goal samples draw from it).
 class DiscGoal : public ob::GoalSampleableRegion {
  public:
-  DiscGoal(const ob::SpaceInformationPtr& si, Point2 c, double r) : ob::GoalSampleableRegion(si), c_(c), r_(r) {
+  DiscGoal(const ob::SpaceInformationPtr& si, Point2 c, double r)
+      : ob::GoalSampleableRegion(si), c_(c), r_(r) {
     setThreshold(r);
   }
   double distanceGoal(const ob::State* s) const override {
@@ -166,7 +171,8 @@ class DiscGoal : public ob::GoalSampleableRegion {
   mutable ompl::RNG rng_;
 };
 
-std::function<std::string()> property(const ob::PlannerPtr& planner, std::initializer_list<const char*> names) {
+std::function<std::string()> property(const ob::PlannerPtr& planner,
+                                      std::initializer_list<const char*> names) {
   const auto& props = planner->getPlannerProgressProperties();
   for (const char* n : names) {
     const auto it = props.find(n);
@@ -185,8 +191,8 @@ std::uint64_t as_count(const std::function<std::string()>& f) {
 }
 
 template <class P>
-JobOutput run_on(const P& prob, const carrt::bench::PreparedScenario& ps, const carrt::bench::Suite& suite,
-                 const JobKey& key) {
+JobOutput run_on(const P& prob, const carrt::bench::PreparedScenario& ps,
+                 const carrt::bench::Suite& suite, const JobKey& key) {
   const carrt::PlannerSettings cs = carrt::bench::planner_settings(suite, key.planner);
   auto space = std::make_shared<ob::RealVectorStateSpace>(2);
   ob::RealVectorBounds bounds(2);
@@ -211,8 +217,9 @@ JobOutput run_on(const P& prob, const carrt::bench::PreparedScenario& ps, const 
   // r-disc neighbourhoods like carrt's Theorem 3 radius (not k-nearest).
   ob::PlannerPtr planner;
   if (key.planner == "ompl-rrtstar" || key.planner == "ompl-informed-rrtstar") {
-    std::shared_ptr<og::RRTstar> p = key.planner == "ompl-rrtstar" ? std::make_shared<og::RRTstar>(si)
-                                                                   : std::make_shared<og::InformedRRTstar>(si);
+    std::shared_ptr<og::RRTstar> p = key.planner == "ompl-rrtstar"
+                                         ? std::make_shared<og::RRTstar>(si)
+                                         : std::make_shared<og::InformedRRTstar>(si);
     p->setRange(cs.range);
     p->setRewireFactor(cs.rewire_factor);
     p->setGoalBias(cs.goal_bias);
@@ -244,23 +251,25 @@ JobOutput run_on(const P& prob, const carrt::bench::PreparedScenario& ps, const 
   double best = kInf;
   // OMPL's intermediate costs are sums of our exact motion costs; the final path is
   // re-costed with check_path below and must agree.
-  pdef->setIntermediateSolutionCallback([&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost c) {
-    if (c.value() < best) {
-      best = c.value();
-      o.trace.push_back({elapsed(), as_count(iterations), best});
-    }
-  });
+  pdef->setIntermediateSolutionCallback(
+      [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost c) {
+        if (c.value() < best) {
+          best = c.value();
+          o.trace.push_back({elapsed(), as_count(iterations), best});
+        }
+      });
   const auto& deadlines = suite.deadlines;
   const double budget = deadlines.back();
   std::size_t next = 0;
   auto record = [&](double at, double now) {
-    o.rows.push_back({at, now, std::isfinite(best), best, as_count(iterations), as_count(vertices), as_count(vertices),
-                      0, 0});
+    o.rows.push_back({at, now, std::isfinite(best), best, as_count(iterations), as_count(vertices),
+                      as_count(vertices), 0, 0});
   };
   const ob::PlannerTerminationCondition ptc([&] {
     const double now = elapsed();
     for (; next < deadlines.size() && deadlines[next] <= now; ++next) record(deadlines[next], now);
-    return now >= budget || (suite.max_iterations > 0 && iterations && as_count(iterations) >= suite.max_iterations);
+    return now >= budget ||
+           (suite.max_iterations > 0 && iterations && as_count(iterations) >= suite.max_iterations);
   });
   const ob::PlannerStatus status = planner->solve(ptc);
   const double end = elapsed();
@@ -281,12 +290,15 @@ JobOutput run_on(const P& prob, const carrt::bench::PreparedScenario& ps, const 
     if (check.valid) {
       o.solved = true;
       o.cost = check.cost;
-      for (std::size_t i = 1; i < pts.size(); ++i) o.path_length += std::hypot(pts[i][0] - pts[i - 1][0], pts[i][1] - pts[i - 1][1]);
+      for (std::size_t i = 1; i < pts.size(); ++i)
+        o.path_length += std::hypot(pts[i][0] - pts[i - 1][0], pts[i][1] - pts[i - 1][1]);
       // T-RRT reports no intermediate solutions: its one solution ends the solve.
-      if (o.trace.empty() || check.cost < o.trace.back().cost) o.trace.push_back({end, o.iterations, check.cost});
+      if (o.trace.empty() || check.cost < o.trace.back().cost)
+        o.trace.push_back({end, o.iterations, check.cost});
       if (std::abs(o.trace.back().cost - check.cost) > 1e-6 * std::max(1.0, check.cost))
-        throw std::runtime_error("job " + key.str() + ": OMPL's best cost " + std::to_string(o.trace.back().cost) +
-                                 " differs from its path's recomputed cost " + std::to_string(check.cost));
+        throw std::runtime_error(
+            "job " + key.str() + ": OMPL's best cost " + std::to_string(o.trace.back().cost) +
+            " differs from its path's recomputed cost " + std::to_string(check.cost));
       o.trace.back().cost = check.cost;
       best = check.cost;
     }
@@ -311,7 +323,8 @@ JobOutput run_on(const P& prob, const carrt::bench::PreparedScenario& ps, const 
   return o;
 }
 
-JobOutput run_ompl_job(const carrt::bench::PreparedScenario& ps, const carrt::bench::Suite& suite, const JobKey& key) {
+JobOutput run_ompl_job(const carrt::bench::PreparedScenario& ps, const carrt::bench::Suite& suite,
+                       const JobKey& key) {
   if (ps.scenario.cost_type == carrt::CostType::Integral)
     return run_on(carrt::make_integral_problem(ps.scenario), ps, suite, key);
   return run_on(carrt::make_work_problem(ps.scenario), ps, suite, key);
@@ -321,7 +334,8 @@ JobOutput run_ompl_job(const carrt::bench::PreparedScenario& ps, const carrt::be
 
 int main(int argc, char** argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-  CLI::App app{"carrt_ompl: carrt bench with OMPL " OMPL_VERSION " planners (ompl-rrtstar, ompl-informed-rrtstar, "
+  CLI::App app{"carrt_ompl: carrt bench with OMPL " OMPL_VERSION
+               " planners (ompl-rrtstar, ompl-informed-rrtstar, "
                "ompl-bitstar, ompl-trrt) next to the carrt planners"};
   app.require_subcommand(1);
   carrt::bench::CliOptions bo;

@@ -105,3 +105,8 @@ if(Python3_Interpreter_FOUND)
     set_tests_properties(bench_e2e_${case} PROPERTIES TIMEOUT 300)
   endforeach()
 endif()
+# What CI runs of the benchmark suite: the --quick preset (about a minute on 2 cores;
+# time-limited, so it checks that the sweep completes, not its numbers).
+add_test(NAME bench_quick
+         COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/bench_quick' && '$<TARGET_FILE:carrt>' bench --quick --jobs 2 --no-progress --out '${CMAKE_CURRENT_BINARY_DIR}/bench_quick'")
+set_tests_properties(bench_quick PROPERTIES TIMEOUT 240)

@@ -1,6 +1,8 @@
 // The benchmark runner (tools/bench_runner.hpp): suite parsing and its errors,
 // job order, determinism across worker counts and completion orders, journal
 // and resume, and the summary statistics on hand-made rows.
+#include "bench_runner.hpp"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -11,7 +13,6 @@
 #include <string>
 #include <thread>
 
-#include "bench_runner.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -44,15 +45,19 @@ json tiny_suite() {
 
 // A deterministic stand-in for a planner: rows derived from the key only, with a
 // sleep that makes jobs finish out of key order on several workers.
-JobOutput fake_job(const carrt::bench::PreparedScenario& s, const carrt::bench::Suite& suite, const JobKey& key) {
-  const double base = 10.0 + static_cast<double>(key.seed % 7) + (key.planner == "fake-a" ? 0.5 : 0.0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(30 - 3 * (key.seed % 10))));
+JobOutput fake_job(const carrt::bench::PreparedScenario& s, const carrt::bench::Suite& suite,
+                   const JobKey& key) {
+  const double base =
+      10.0 + static_cast<double>(key.seed % 7) + (key.planner == "fake-a" ? 0.5 : 0.0);
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(static_cast<int>(30 - 3 * (key.seed % 10))));
   JobOutput o;
   o.key = key;
   for (std::size_t i = 0; i < suite.deadlines.size(); ++i) {
     const bool solved = i > 0 || key.seed % 3 != 0;
-    o.rows.push_back({suite.deadlines[i], suite.deadlines[i], solved, solved ? base / (1.0 + static_cast<double>(i)) : kInf,
-                      100 * (i + 1), 50 * (i + 1), 60 * (i + 1), i, i});
+    o.rows.push_back({suite.deadlines[i], suite.deadlines[i], solved,
+                      solved ? base / (1.0 + static_cast<double>(i)) : kInf, 100 * (i + 1),
+                      50 * (i + 1), 60 * (i + 1), i, i});
   }
   o.trace = {{0.01 * static_cast<double>(key.seed), 1, base * 2}, {0.2, 50, base}};
   o.solved = true;
@@ -66,12 +71,15 @@ JobOutput fake_job(const carrt::bench::PreparedScenario& s, const carrt::bench::
   return o;
 }
 
-std::vector<carrt::bench::Backend> fake_backends() { return {{{"fake-a", "fake-b"}, &fake_job}}; }
+std::vector<carrt::bench::Backend> fake_backends() {
+  return {{{"fake-a", "fake-b"}, &fake_job}};
+}
 
 carrt::bench::Suite fake_suite() {
   json j = tiny_suite();
-  j["scenarios"] = {{{"file", std::string(CARRT_SCENARIO_DIR) + "/shared/p1o-s2.json"}, {"c_ref", 10.6}},
-                    {{"file", std::string(CARRT_SCENARIO_DIR) + "/shared/p1-s1.json"}, {"c_ref", 10.5}}};
+  j["scenarios"] = {
+      {{"file", std::string(CARRT_SCENARIO_DIR) + "/shared/p1o-s2.json"}, {"c_ref", 10.6}},
+      {{"file", std::string(CARRT_SCENARIO_DIR) + "/shared/p1-s1.json"}, {"c_ref", 10.5}}};
   j["planners"] = {"fake-b", "fake-a"};
   j["seeds"] = {12, 3, 1, 9, 10, 2};
   j["deadlines"] = {0.1, 1.0, 10.0};
@@ -81,7 +89,8 @@ carrt::bench::Suite fake_suite() {
 // Every output file, by name (the OMPL logs under ompl/).
 std::map<std::string, std::string> outputs(const fs::path& dir, bool drop_start_line = false) {
   std::map<std::string, std::string> m;
-  for (const char* f : {"rows.csv", "rows.json", "traces.csv", "summary.csv", "summary.md"}) m[f] = read_text(dir / f);
+  for (const char* f : {"rows.csv", "rows.json", "traces.csv", "summary.csv", "summary.md"})
+    m[f] = read_text(dir / f);
   for (const auto& e : fs::directory_iterator(dir / "ompl")) {
     std::string t = read_text(e.path());
     if (drop_start_line) {  // the start time of a separate sweep differs
@@ -143,21 +152,33 @@ TEST(BenchSuite, BadSuitesNameTheField) {
       {"scenarios", {{"scenarios", nullptr}}, "'scenarios': missing"},
       {"scenarios", {{"scenarios", json::array()}}, "'scenarios': must be a non-empty array"},
       {"scenarios[0]", {{"scenarios", {42}}}, "'scenarios[0]': must be a file name"},
-      {"c_ref", {{"scenarios", {{{"file", "x.json"}, {"c_ref", -1}}}}}, "'scenarios[0].c_ref': must be > 0"},
+      {"c_ref",
+       {{"scenarios", {{{"file", "x.json"}, {"c_ref", -1}}}}},
+       "'scenarios[0].c_ref': must be > 0"},
       {"planners", {{"planners", "rrt"}}, "'planners': must be a non-empty array"},
       {"planners[1]", {{"planners", {"rrt", "rrt"}}}, "'planners[1]': duplicate planner"},
       {"seeds", {{"seeds", 0}}, "'seeds': a count must be in [1, 100000]"},
       {"seeds[1]", {{"seeds", {1, -2}}}, "'seeds[1]': must be a non-negative integer"},
       {"seeds[1]", {{"seeds", {1, 1}}}, "'seeds[1]': duplicate seed"},
-      {"deadlines[1]", {{"deadlines", {0.5, 0.5}}}, "'deadlines[1]': deadlines must be strictly increasing"},
+      {"deadlines[1]",
+       {{"deadlines", {0.5, 0.5}}},
+       "'deadlines[1]': deadlines must be strictly increasing"},
       {"deadlines[0]", {{"deadlines", {0.0}}}, "'deadlines[0]': must be > 0 seconds"},
       {"deadlines[0]", {{"deadlines", {"1"}}}, "'deadlines[0]': must be a number"},
       {"unknown", {{"deadline", {1.0}}}, "'deadline': unknown field"},
       {"threads", {{"threads_per_job", 1.5}}, "'threads_per_job': must be a non-negative integer"},
-      {"settings", {{"settings", {{"rrt", {{"rnage", 1.0}}}}}}, "'settings.rrt.rnage': unknown planner setting"},
-      {"settings", {{"settings", {{"*", {{"seed", 3}}}}}}, "'settings.*.seed': is set by the suite's 'seeds'"},
-      {"settings", {{"settings", {{"carrt-w", {{"range", 1.0}}}}}}, "'settings.carrt-w': not a planner of the suite"},
-      {"settings", {{"settings", {{"rrt", {{"range", -1.0}}}}}}, "'settings.rrt': planner setting 'range' must be > 0"},
+      {"settings",
+       {{"settings", {{"rrt", {{"rnage", 1.0}}}}}},
+       "'settings.rrt.rnage': unknown planner setting"},
+      {"settings",
+       {{"settings", {{"*", {{"seed", 3}}}}}},
+       "'settings.*.seed': is set by the suite's 'seeds'"},
+      {"settings",
+       {{"settings", {{"carrt-w", {{"range", 1.0}}}}}},
+       "'settings.carrt-w': not a planner of the suite"},
+      {"settings",
+       {{"settings", {{"rrt", {{"range", -1.0}}}}}},
+       "'settings.rrt': planner setting 'range' must be > 0"},
   };
   for (const auto& c : cases) {
     json j = tiny_suite();
@@ -228,8 +249,10 @@ TEST_F(BenchRun, OutputsDoNotDependOnWorkersOrCompletionOrder) {
     EXPECT_EQ(text, b.at(name)) << name;
   }
   std::vector<JobKey> order;
-  for (const auto& jo : carrt::bench::read_journal(dir_ / "four" / "journal.jsonl").jobs) order.push_back(jo.key);
-  EXPECT_FALSE(std::is_sorted(order.begin(), order.end())) << "the sleeps should have shuffled the completion order";
+  for (const auto& jo : carrt::bench::read_journal(dir_ / "four" / "journal.jsonl").jobs)
+    order.push_back(jo.key);
+  EXPECT_FALSE(std::is_sorted(order.begin(), order.end()))
+      << "the sleeps should have shuffled the completion order";
   // The rows hold one line per (job, deadline), sorted by key then deadline.
   EXPECT_EQ(count_lines(dir_ / "one" / "rows.csv"), 1u + 24u * 3u);
   const std::string csv = a.at("rows.csv");
@@ -302,7 +325,8 @@ TEST_F(BenchRun, RealPlannersIterationBoundedAgreeAcrossWorkers) {
     }
     return out;
   };
-  const std::string a = read_text(dir_ / "one" / "rows.csv"), b = read_text(dir_ / "two" / "rows.csv");
+  const std::string a = read_text(dir_ / "one" / "rows.csv"),
+                    b = read_text(dir_ / "two" / "rows.csv");
   EXPECT_EQ(strip_times(a), strip_times(b));
   EXPECT_EQ(count_lines(dir_ / "one" / "rows.csv"), 1u + 2u * 2u * 2u);
   const auto journal = carrt::bench::read_journal(dir_ / "one" / "journal.jsonl");
@@ -327,13 +351,16 @@ TEST_F(BenchRun, CliBadSuiteExitsTwoNamingTheField) {
     std::ofstream f(dir_ / "bad.json");
     f << j.dump();
   }
-  const std::string cmd = std::string(CARRT_CLI_PATH) + " bench " + (dir_ / "bad.json").string() + " --out " +
-                          (dir_ / "o").string() + " > " + (dir_ / "log").string() + " 2>&1";
+  const std::string cmd = std::string(CARRT_CLI_PATH) + " bench " + (dir_ / "bad.json").string() +
+                          " --out " + (dir_ / "o").string() + " > " + (dir_ / "log").string() +
+                          " 2>&1";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 2);
   const std::string log = read_text(dir_ / "log");
-  EXPECT_NE(log.find("suite field 'deadlines[1]': deadlines must be strictly increasing"), std::string::npos) << log;
+  EXPECT_NE(log.find("suite field 'deadlines[1]': deadlines must be strictly increasing"),
+            std::string::npos)
+      << log;
   EXPECT_NE(log.find("bad.json"), std::string::npos) << log;
   // --stop-after ends with code 3 and --resume completes the sweep (exit 0).
   j["deadlines"] = {1000.0};
@@ -342,8 +369,9 @@ TEST_F(BenchRun, CliBadSuiteExitsTwoNamingTheField) {
     std::ofstream f(dir_ / "good.json");
     f << j.dump();
   }
-  const std::string base = std::string(CARRT_CLI_PATH) + " bench " + (dir_ / "good.json").string() + " --no-progress --out " +
-                           (dir_ / "o").string() + " >> " + (dir_ / "log").string() + " 2>&1";
+  const std::string base = std::string(CARRT_CLI_PATH) + " bench " + (dir_ / "good.json").string() +
+                           " --no-progress --out " + (dir_ / "o").string() + " >> " +
+                           (dir_ / "log").string() + " 2>&1";
   int st = std::system((base + " --stop-after 1").c_str());
   ASSERT_TRUE(WIFEXITED(st));
   EXPECT_EQ(WEXITSTATUS(st), 3);
@@ -354,7 +382,8 @@ TEST_F(BenchRun, CliBadSuiteExitsTwoNamingTheField) {
 }
 
 TEST(BenchStats, QuantilesFollowLinearInterpolation) {
-  EXPECT_DOUBLE_EQ(carrt::bench::quantile({4, 1, 3, 2}, 0.25), 1.75);  // numpy.quantile([1,2,3,4], .25)
+  EXPECT_DOUBLE_EQ(carrt::bench::quantile({4, 1, 3, 2}, 0.25),
+                   1.75);  // numpy.quantile([1,2,3,4], .25)
   EXPECT_DOUBLE_EQ(carrt::bench::quantile({4, 1, 3, 2}, 0.5), 2.5);
   EXPECT_DOUBLE_EQ(carrt::bench::quantile({4, 1, 3, 2}, 0.75), 3.25);
   EXPECT_DOUBLE_EQ(carrt::bench::quantile({7}, 0.75), 7);
@@ -375,11 +404,12 @@ TEST(BenchStats, SummaryOfHandMadeRows) {
     jobs.push_back(o);
   }
   // Traces: 5 % of c_ref is 10.5, 1 % is 10.1.
-  jobs[0].trace = {{0.2, 1, 30}, {0.4, 9, 10.4}, {0.9, 20, 10.05}};  // first 0.2, 5 % at 0.4, 1 % at 0.9
-  jobs[1].trace = {{0.1, 1, 10.5}, {0.3, 5, 10.1}};                   // 0.1, 0.1, 0.3
-  jobs[2].trace = {};                                                 // never solved
-  jobs[3].trace = {{0.5, 3, 12}};                                     // 0.5, never, never
-  jobs[4].trace = {{0.3, 2, 11}, {0.6, 4, 10.2}};                     // 0.3, 0.6, never
+  jobs[0].trace = {
+      {0.2, 1, 30}, {0.4, 9, 10.4}, {0.9, 20, 10.05}};  // first 0.2, 5 % at 0.4, 1 % at 0.9
+  jobs[1].trace = {{0.1, 1, 10.5}, {0.3, 5, 10.1}};     // 0.1, 0.1, 0.3
+  jobs[2].trace = {};                                   // never solved
+  jobs[3].trace = {{0.5, 3, 12}};                       // 0.5, never, never
+  jobs[4].trace = {{0.3, 2, 11}, {0.6, 4, 10.2}};       // 0.3, 0.6, never
   const auto rows = carrt::bench::summarize(jobs, {{"s", 10.0}});
   ASSERT_EQ(rows.size(), 1u);
   const auto& r = rows[0];

@@ -1,6 +1,10 @@
 #include "bench_runner.hpp"
 
 #include <fcntl.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -15,10 +19,6 @@
 #include <mutex>
 #include <set>
 #include <sstream>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
-#include <tbb/task_arena.h>
 
 #include "carrt/engine/api.hpp"
 #include "carrt/engine/reference.hpp"
@@ -38,11 +38,16 @@ namespace {
   throw InputError("suite field '" + field + "': " + what);
 }
 
-json num_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-double num_from(const json& j) { return j.is_null() ? kInf : j.get<double>(); }
+json num_or_null(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
+double num_from(const json& j) {
+  return j.is_null() ? kInf : j.get<double>();
+}
 
 std::uint64_t get_uint(const json& j, const std::string& field) {
-  if (!j.is_number_integer() || (j.is_number_integer() && !j.is_number_unsigned() && j.get<long long>() < 0))
+  if (!j.is_number_integer() ||
+      (j.is_number_integer() && !j.is_number_unsigned() && j.get<long long>() < 0))
     fail(field, "must be a non-negative integer");
   return j.get<std::uint64_t>();
 }
@@ -62,20 +67,30 @@ struct SettingField {
   double (*get)(const PlannerSettings&);
 };
 
-#define CARRT_REAL_FIELD(f) \
-  SettingField { #f, false, [](PlannerSettings& s, double v) { s.f = v; }, [](const PlannerSettings& s) { return s.f; } }
-#define CARRT_UINT_FIELD(f)                                                                         \
-  SettingField {                                                                                    \
-    #f, true, [](PlannerSettings& s, double v) { s.f = static_cast<unsigned>(v); },                 \
-        [](const PlannerSettings& s) { return static_cast<double>(s.f); }                           \
+#define CARRT_REAL_FIELD(f)                                                                       \
+  SettingField {                                                                                  \
+#f, false,                                                                                    \
+        [](PlannerSettings & s, double v) { s.f = v; },                                           \
+                                                     [](const PlannerSettings& s) { return s.f; } \
+  }
+#define CARRT_UINT_FIELD(f)                                                                        \
+  SettingField {                                                                                   \
+#f, true,                                                                                      \
+        [](PlannerSettings & s,                                                                    \
+           double                                                                                  \
+               v) { s.f = static_cast<unsigned>(v); },                                             \
+                                                    [](const PlannerSettings&                      \
+                                                           s) { return static_cast<double>(s.f); } \
   }
 
 const std::vector<SettingField>& setting_fields() {
   static const std::vector<SettingField> fields = {
-      CARRT_REAL_FIELD(range),          CARRT_REAL_FIELD(rewire_factor),  CARRT_REAL_FIELD(goal_bias),
-      CARRT_REAL_FIELD(ce_threshold),   CARRT_UINT_FIELD(ce_primitives),  CARRT_REAL_FIELD(ce_elite_near),
-      CARRT_REAL_FIELD(ce_elite),       CARRT_UINT_FIELD(ce_samples),     CARRT_UINT_FIELD(ce_iterations),
-      CARRT_REAL_FIELD(ce_init_sigma),  CARRT_REAL_FIELD(ce_min_sigma),   CARRT_REAL_FIELD(u_max),
+      CARRT_REAL_FIELD(range),           CARRT_REAL_FIELD(rewire_factor),
+      CARRT_REAL_FIELD(goal_bias),       CARRT_REAL_FIELD(ce_threshold),
+      CARRT_UINT_FIELD(ce_primitives),   CARRT_REAL_FIELD(ce_elite_near),
+      CARRT_REAL_FIELD(ce_elite),        CARRT_UINT_FIELD(ce_samples),
+      CARRT_UINT_FIELD(ce_iterations),   CARRT_REAL_FIELD(ce_init_sigma),
+      CARRT_REAL_FIELD(ce_min_sigma),    CARRT_REAL_FIELD(u_max),
       CARRT_REAL_FIELD(ce_heading_sigma)};
   return fields;
 }
@@ -91,7 +106,8 @@ void apply_block(const json& block, const std::string& path, PlannerSettings& s)
     if (k == "threads") fail(f, "is set by the suite's 'threads_per_job'");
     if (k == "max_iterations") fail(f, "is set by the suite's 'max_iterations'");
     const auto& fields = setting_fields();
-    const auto it = std::find_if(fields.begin(), fields.end(), [&](const SettingField& sf) { return k == sf.name; });
+    const auto it = std::find_if(fields.begin(), fields.end(),
+                                 [&](const SettingField& sf) { return k == sf.name; });
     if (it == fields.end()) fail(f, "unknown planner setting (docs/planners.md lists them)");
     if (it->integer) {
       const std::uint64_t u = get_uint(v, f);
@@ -161,19 +177,23 @@ json Suite::to_json() const {
 
 Suite parse_suite(const json& j, const fs::path& base_dir) {
   if (!j.is_object()) fail("(top level)", "must be a JSON object");
-  static const std::set<std::string> known = {"name",     "scenarios",       "planners",       "seeds",
-                                              "deadlines", "threads_per_job", "max_iterations", "settings"};
+  static const std::set<std::string> known = {"name",           "scenarios", "planners",
+                                              "seeds",          "deadlines", "threads_per_job",
+                                              "max_iterations", "settings"};
   for (const auto& [k, v] : j.items())
     if (!known.count(k))
-      fail(k, "unknown field (expected name, scenarios, planners, seeds, deadlines, threads_per_job, "
-              "max_iterations or settings)");
+      fail(k,
+           "unknown field (expected name, scenarios, planners, seeds, deadlines, threads_per_job, "
+           "max_iterations or settings)");
   Suite s;
   if (j.contains("name")) {
-    if (!j["name"].is_string() || j["name"].get<std::string>().empty()) fail("name", "must be a non-empty string");
+    if (!j["name"].is_string() || j["name"].get<std::string>().empty())
+      fail("name", "must be a non-empty string");
     s.name = j["name"].get<std::string>();
   }
   if (!j.contains("scenarios")) fail("scenarios", "missing");
-  if (!j["scenarios"].is_array() || j["scenarios"].empty()) fail("scenarios", "must be a non-empty array");
+  if (!j["scenarios"].is_array() || j["scenarios"].empty())
+    fail("scenarios", "must be a non-empty array");
   for (std::size_t i = 0; i < j["scenarios"].size(); ++i) {
     const json& e = j["scenarios"][i];
     const std::string f = "scenarios[" + std::to_string(i) + "]";
@@ -183,7 +203,8 @@ Suite parse_suite(const json& j, const fs::path& base_dir) {
       file = e.get<std::string>();
     } else if (e.is_object()) {
       for (const auto& [k, v] : e.items())
-        if (k != "file" && k != "c_ref") fail(f + "." + k, "unknown field (expected file or c_ref)");
+        if (k != "file" && k != "c_ref")
+          fail(f + "." + k, "unknown field (expected file or c_ref)");
       if (!e.contains("file")) fail(f + ".file", "missing");
       if (!e["file"].is_string()) fail(f + ".file", "must be a string");
       file = e["file"].get<std::string>();
@@ -196,16 +217,19 @@ Suite parse_suite(const json& j, const fs::path& base_dir) {
       fail(f, "must be a file name or an object {\"file\": ..., \"c_ref\": ...}");
     }
     if (file.empty()) fail(f, "empty file name");
-    spec.file = fs::path(file).is_absolute() ? fs::path(file) : (base_dir / file).lexically_normal();
+    spec.file =
+        fs::path(file).is_absolute() ? fs::path(file) : (base_dir / file).lexically_normal();
     s.scenarios.push_back(spec);
   }
   if (!j.contains("planners")) fail("planners", "missing");
-  if (!j["planners"].is_array() || j["planners"].empty()) fail("planners", "must be a non-empty array of names");
+  if (!j["planners"].is_array() || j["planners"].empty())
+    fail("planners", "must be a non-empty array of names");
   for (std::size_t i = 0; i < j["planners"].size(); ++i) {
     const std::string f = "planners[" + std::to_string(i) + "]";
     if (!j["planners"][i].is_string()) fail(f, "must be a string");
     const std::string p = j["planners"][i].get<std::string>();
-    if (std::find(s.planners.begin(), s.planners.end(), p) != s.planners.end()) fail(f, "duplicate planner '" + p + "'");
+    if (std::find(s.planners.begin(), s.planners.end(), p) != s.planners.end())
+      fail(f, "duplicate planner '" + p + "'");
     s.planners.push_back(p);
   }
   if (!j.contains("seeds")) fail("seeds", "missing");
@@ -226,12 +250,14 @@ Suite parse_suite(const json& j, const fs::path& base_dir) {
     fail("seeds", "must be a count (1..N) or a non-empty array of non-negative integers");
   }
   if (!j.contains("deadlines")) fail("deadlines", "missing");
-  if (!j["deadlines"].is_array() || j["deadlines"].empty()) fail("deadlines", "must be a non-empty array of seconds");
+  if (!j["deadlines"].is_array() || j["deadlines"].empty())
+    fail("deadlines", "must be a non-empty array of seconds");
   for (std::size_t i = 0; i < j["deadlines"].size(); ++i) {
     const std::string f = "deadlines[" + std::to_string(i) + "]";
     const double d = get_number(j["deadlines"][i], f);
     if (!(d > 0)) fail(f, "must be > 0 seconds");
-    if (!s.deadlines.empty() && !(d > s.deadlines.back())) fail(f, "deadlines must be strictly increasing");
+    if (!s.deadlines.empty() && !(d > s.deadlines.back()))
+      fail(f, "deadlines must be strictly increasing");
     s.deadlines.push_back(d);
   }
   if (j.contains("threads_per_job")) {
@@ -239,9 +265,11 @@ Suite parse_suite(const json& j, const fs::path& base_dir) {
     if (t > 1024) fail("threads_per_job", "must be <= 1024 (0: all cores)");
     s.threads_per_job = static_cast<unsigned>(t);
   }
-  if (j.contains("max_iterations")) s.max_iterations = get_uint(j["max_iterations"], "max_iterations");
+  if (j.contains("max_iterations"))
+    s.max_iterations = get_uint(j["max_iterations"], "max_iterations");
   if (j.contains("settings")) {
-    if (!j["settings"].is_object()) fail("settings", "must be an object {\"*\": {...}, \"<planner>\": {...}}");
+    if (!j["settings"].is_object())
+      fail("settings", "must be an object {\"*\": {...}, \"<planner>\": {...}}");
     s.settings = j["settings"];
     for (const auto& [k, v] : s.settings.items())
       if (k != "*" && std::find(s.planners.begin(), s.planners.end(), k) == s.planners.end())
@@ -270,7 +298,8 @@ Suite load_suite(const fs::path& file) {
 PlannerSettings planner_settings(const Suite& suite, const std::string& planner) {
   PlannerSettings s;
   if (suite.settings.contains("*")) apply_block(suite.settings["*"], "settings.*", s);
-  if (suite.settings.contains(planner)) apply_block(suite.settings[planner], "settings." + planner, s);
+  if (suite.settings.contains(planner))
+    apply_block(suite.settings[planner], "settings." + planner, s);
   s.time_limit_s = suite.deadlines.empty() ? 1.0 : suite.deadlines.back();
   s.checkpoints_s = suite.deadlines;
   s.threads = suite.threads_per_job;
@@ -283,7 +312,9 @@ PlannerSettings planner_settings(const Suite& suite, const std::string& planner)
   return s;
 }
 
-std::string JobKey::str() const { return scenario + "/" + planner + "/" + std::to_string(seed); }
+std::string JobKey::str() const {
+  return scenario + "/" + planner + "/" + std::to_string(seed);
+}
 
 std::vector<JobKey> suite_jobs(const Suite& suite, const std::vector<std::string>& names) {
   std::vector<JobKey> keys;
@@ -301,15 +332,22 @@ json JobOutput::to_json() const {
   j["key"] = {{"scenario", key.scenario}, {"planner", key.planner}, {"seed", key.seed}};
   auto rs = json::array();
   for (const auto& r : rows)
-    rs.push_back({{"deadline", r.deadline}, {"time", r.time}, {"solved", r.solved}, {"cost", num_or_null(r.cost)},
-                  {"iterations", r.iterations}, {"vertices_T", r.vertices_t}, {"vertices_Te", r.vertices_te},
-                  {"ce_extensions", r.ce_extensions}, {"long_extensions", r.long_extensions}});
+    rs.push_back({{"deadline", r.deadline},
+                  {"time", r.time},
+                  {"solved", r.solved},
+                  {"cost", num_or_null(r.cost)},
+                  {"iterations", r.iterations},
+                  {"vertices_T", r.vertices_t},
+                  {"vertices_Te", r.vertices_te},
+                  {"ce_extensions", r.ce_extensions},
+                  {"long_extensions", r.long_extensions}});
   j["rows"] = rs;
   auto tr = json::array();
   for (const auto& e : trace) tr.push_back({e.t, e.iterations, e.cost});
   j["trace"] = tr;
-  j["final"] = {{"solved", solved},          {"cost", num_or_null(cost)}, {"path_valid", path_valid},
-                {"path_length", path_length}, {"iterations", iterations}, {"vertices_Te", vertices_te},
+  j["final"] = {{"solved", solved},         {"cost", num_or_null(cost)},
+                {"path_valid", path_valid}, {"path_length", path_length},
+                {"iterations", iterations}, {"vertices_Te", vertices_te},
                 {"time_s", time_s}};
   j["settings"] = settings;
   return j;
@@ -319,7 +357,8 @@ JobOutput JobOutput::from_json(const json& j) {
   JobOutput o;
   try {
     const json& k = j.at("key");
-    o.key = {k.at("scenario").get<std::string>(), k.at("planner").get<std::string>(), k.at("seed").get<std::uint64_t>()};
+    o.key = {k.at("scenario").get<std::string>(), k.at("planner").get<std::string>(),
+             k.at("seed").get<std::uint64_t>()};
     for (const auto& r : j.at("rows")) {
       DeadlineRow d;
       d.deadline = r.at("deadline").get<double>();
@@ -334,7 +373,8 @@ JobOutput JobOutput::from_json(const json& j) {
       o.rows.push_back(d);
     }
     for (const auto& e : j.at("trace"))
-      o.trace.push_back({e.at(0).get<double>(), e.at(1).get<std::uint64_t>(), e.at(2).get<double>()});
+      o.trace.push_back(
+          {e.at(0).get<double>(), e.at(1).get<std::uint64_t>(), e.at(2).get<double>()});
     const json& f = j.at("final");
     o.solved = f.at("solved").get<bool>();
     o.cost = num_from(f.at("cost"));
@@ -343,7 +383,8 @@ JobOutput JobOutput::from_json(const json& j) {
     o.iterations = f.at("iterations").get<std::uint64_t>();
     o.vertices_te = f.at("vertices_Te").get<std::uint64_t>();
     o.time_s = f.at("time_s").get<double>();
-    if (j.contains("settings")) o.settings = j.at("settings").get<std::map<std::string, std::string>>();
+    if (j.contains("settings"))
+      o.settings = j.at("settings").get<std::map<std::string, std::string>>();
   } catch (const json::exception& e) {
     throw InputError(std::string("not a job record: ") + e.what());
   }
@@ -355,7 +396,8 @@ JobOutput JobOutput::from_json(const json& j) {
 namespace {
 double path_length(const std::vector<std::vector<double>>& path) {
   double len = 0;
-  for (std::size_t i = 1; i < path.size(); ++i) len += std::hypot(path[i][0] - path[i - 1][0], path[i][1] - path[i - 1][1]);
+  for (std::size_t i = 1; i < path.size(); ++i)
+    len += std::hypot(path[i][0] - path[i - 1][0], path[i][1] - path[i - 1][1]);
   return len;
 }
 }  // namespace
@@ -368,8 +410,8 @@ JobOutput run_carrt_job(const PreparedScenario& s, const Suite& suite, const Job
   JobOutput o;
   o.key = key;
   for (const auto& c : r.checkpoints)
-    o.rows.push_back({c.at, c.t, c.solved, c.solved ? c.cost : kInf, c.iterations, c.vertices_t, c.vertices_te,
-                      c.ce_extensions, c.long_extensions});
+    o.rows.push_back({c.at, c.t, c.solved, c.solved ? c.cost : kInf, c.iterations, c.vertices_t,
+                      c.vertices_te, c.ce_extensions, c.long_extensions});
   o.trace = r.trace;
   o.solved = r.solved;
   o.iterations = r.stats.iterations;
@@ -384,17 +426,20 @@ JobOutput run_carrt_job(const PreparedScenario& s, const Suite& suite, const Job
     o.path_length = path_length(r.path);
     // The planner's cost is exact; a disagreement beyond rounding is a bug worth stopping for.
     if (!check.valid || std::abs(check.cost - r.cost) > 1e-6 * std::max(1.0, r.cost))
-      throw std::runtime_error("job " + key.str() + ": the reported path does not check (" +
-                               (check.valid ? "cost " + std::to_string(check.cost) + " vs " + std::to_string(r.cost)
-                                            : check.problem) +
-                               ")");
+      throw std::runtime_error(
+          "job " + key.str() + ": the reported path does not check (" +
+          (check.valid ? "cost " + std::to_string(check.cost) + " vs " + std::to_string(r.cost)
+                       : check.problem) +
+          ")");
   }
   for (const auto& f : setting_fields()) o.settings[f.name] = fmt(f.get(ps));
   o.settings["planner"] = key.planner;
   return o;
 }
 
-JobFn carrt_job_fn() { return &run_carrt_job; }
+JobFn carrt_job_fn() {
+  return &run_carrt_job;
+}
 
 // ---- journal -------------------------------------------------------------------
 
@@ -414,18 +459,21 @@ JournalContents read_journal(const fs::path& file) {
     try {
       j = json::parse(line);
     } catch (const json::exception&) {
-      throw InputError("journal '" + file.string() + "' line " + std::to_string(line_no) + ": malformed JSON");
+      throw InputError("journal '" + file.string() + "' line " + std::to_string(line_no) +
+                       ": malformed JSON");
     }
     if (line_no == 1) {
       if (!j.is_object() || j.value("format", "") != "carrt-bench-journal")
-        throw InputError("journal '" + file.string() + "': line 1 is not a carrt bench journal header");
+        throw InputError("journal '" + file.string() +
+                         "': line 1 is not a carrt bench journal header");
       c.header = j;
     } else {
       JobOutput o;
       try {
         o = JobOutput::from_json(j);
       } catch (const InputError& e) {
-        throw InputError("journal '" + file.string() + "' line " + std::to_string(line_no) + ": " + e.what());
+        throw InputError("journal '" + file.string() + "' line " + std::to_string(line_no) + ": " +
+                         e.what());
       }
       if (seen.insert(o.key).second) c.jobs.push_back(std::move(o));
     }
@@ -473,7 +521,9 @@ Journal::~Journal() {
   if (impl_ && impl_->fd >= 0) ::close(impl_->fd);
 }
 
-void Journal::append(const JobOutput& job) { impl_->write_line(job.to_json().dump() + "\n"); }
+void Journal::append(const JobOutput& job) {
+  impl_->write_line(job.to_json().dump() + "\n");
+}
 
 // ---- statistics ----------------------------------------------------------------
 
@@ -501,7 +551,8 @@ double gap_of(double cost, double c_ref) {
 }
 }  // namespace
 
-std::vector<SummaryRow> summarize(const std::vector<JobOutput>& jobs, const std::map<std::string, double>& c_ref) {
+std::vector<SummaryRow> summarize(const std::vector<JobOutput>& jobs,
+                                  const std::map<std::string, double>& c_ref) {
   std::map<std::pair<std::string, std::string>, std::vector<const JobOutput*>> groups;
   for (const auto& j : jobs) groups[{j.key.scenario, j.key.planner}].push_back(&j);
   std::vector<SummaryRow> out;
@@ -515,7 +566,8 @@ std::vector<SummaryRow> summarize(const std::vector<JobOutput>& jobs, const std:
       t1.push_back(std::isfinite(ref) ? time_to(r->trace, 1.01 * ref) : kInf);
     }
     auto finite_count = [](const std::vector<double>& v) {
-      return static_cast<std::size_t>(std::count_if(v.begin(), v.end(), [](double x) { return std::isfinite(x); }));
+      return static_cast<std::size_t>(
+          std::count_if(v.begin(), v.end(), [](double x) { return std::isfinite(x); }));
     };
     std::set<double> deadlines;
     for (const auto* r : runs)
@@ -595,7 +647,8 @@ std::string secs(double t, std::size_t n, std::size_t runs) {
 
 }  // namespace
 
-std::string ompl_log(const PreparedScenario& scenario, const json& header, const std::vector<const JobOutput*>& jobs) {
+std::string ompl_log(const PreparedScenario& scenario, const json& header,
+                     const std::vector<const JobOutput*>& jobs) {
   const json& suite = header.at("suite");
   std::ostringstream out;
   std::map<std::string, std::vector<const JobOutput*>> by_planner;
@@ -617,7 +670,8 @@ std::string ompl_log(const PreparedScenario& scenario, const json& header, const
   out << "Running on " << header.value("host", "UNKNOWN") << "\n";
   out << "Starting at " << header.value("started", "1970-01-01T00:00:00") << "\n";
   out << "<<<|\n"
-      << "carrt bench suite '" << suite.value("name", "suite") << "', scenario file " << scenario.file.string() << "\n"
+      << "carrt bench suite '" << suite.value("name", "suite") << "', scenario file "
+      << scenario.file.string() << "\n"
       << "deadlines (s):";
   for (double d : deadlines) out << " " << fmt(d);
   out << "\nthreads per job: " << suite.value("threads_per_job", 1) << "\n|>>>\n";
@@ -629,7 +683,8 @@ std::string ompl_log(const PreparedScenario& scenario, const json& header, const
   out << fmt(total) << " seconds spent to collect the data\n";
   out << "1 enum type\n";
   // ompl::base::PlannerStatus::asString() of UNKNOWN ... ABORT, in enum order.
-  out << "status|Unknown status|Invalid start|Invalid goal|Unrecognized goal type|Timeout|Approximate solution|"
+  out << "status|Unknown status|Invalid start|Invalid goal|Unrecognized goal "
+         "type|Timeout|Approximate solution|"
          "Exact solution|Crash|Abort\n";
   out << order.size() << " planners\n";
   for (const auto& p : order) {
@@ -638,16 +693,18 @@ std::string ompl_log(const PreparedScenario& scenario, const json& header, const
     std::map<std::string, std::string> common = runs.front()->settings;
     out << common.size() << " common properties\n";
     for (const auto& [k, v] : common) out << k << " = " << v << "\n";
-    const std::vector<std::string> props = {"best cost REAL",     "correct solution BOOLEAN", "graph states INTEGER",
-                                            "iterations INTEGER", "seed INTEGER",             "solution length REAL",
-                                            "solved BOOLEAN",     "status ENUM",              "time REAL"};
+    const std::vector<std::string> props = {
+        "best cost REAL", "correct solution BOOLEAN", "graph states INTEGER", "iterations INTEGER",
+        "seed INTEGER",   "solution length REAL",     "solved BOOLEAN",       "status ENUM",
+        "time REAL"};
     out << props.size() << " properties for each run\n";
     for (const auto& name : props) out << name << "\n";
     out << runs.size() << " runs\n";
     for (const auto* r : runs) {
-      out << (r->solved ? fmt(r->cost) : "inf") << "; " << (r->path_valid ? 1 : 0) << "; " << r->vertices_te << "; "
-          << r->iterations << "; " << r->key.seed << "; " << (r->solved ? fmt(r->path_length) : "inf") << "; "
-          << (r->solved ? 1 : 0) << "; " << (r->solved ? 6 : 4) << "; " << fmt(r->time_s) << "; \n";
+      out << (r->solved ? fmt(r->cost) : "inf") << "; " << (r->path_valid ? 1 : 0) << "; "
+          << r->vertices_te << "; " << r->iterations << "; " << r->key.seed << "; "
+          << (r->solved ? fmt(r->path_length) : "inf") << "; " << (r->solved ? 1 : 0) << "; "
+          << (r->solved ? 6 : 4) << "; " << fmt(r->time_s) << "; \n";
     }
     // Progress: every improvement of the trace and every checkpoint, by time.
     out << "3 progress properties for each run\nbest cost REAL\niterations INTEGER\ntime REAL\n";
@@ -655,9 +712,11 @@ std::string ompl_log(const PreparedScenario& scenario, const json& header, const
     for (const auto* r : runs) {
       std::map<double, std::pair<double, std::uint64_t>> points;
       for (const auto& e : r->trace) points[e.t] = {e.cost, e.iterations};
-      for (const auto& row : r->rows) points[row.time] = {row.solved ? row.cost : kInf, row.iterations};
+      for (const auto& row : r->rows)
+        points[row.time] = {row.solved ? row.cost : kInf, row.iterations};
       for (const auto& [t, ci] : points)
-        out << (std::isfinite(ci.first) ? fmt(ci.first) : "inf") << "," << ci.second << "," << fmt(t) << ",;";
+        out << (std::isfinite(ci.first) ? fmt(ci.first) : "inf") << "," << ci.second << ","
+            << fmt(t) << ",;";
       out << "\n";
     }
     out << ".\n";
@@ -666,30 +725,42 @@ std::string ompl_log(const PreparedScenario& scenario, const json& header, const
 }
 
 void write_outputs(const fs::path& out_dir, const json& header, std::vector<JobOutput> jobs,
-                   const std::map<std::string, double>& c_ref, const std::vector<PreparedScenario>& scenarios) {
-  std::sort(jobs.begin(), jobs.end(), [](const JobOutput& a, const JobOutput& b) { return a.key < b.key; });
+                   const std::map<std::string, double>& c_ref,
+                   const std::vector<PreparedScenario>& scenarios) {
+  std::sort(jobs.begin(), jobs.end(),
+            [](const JobOutput& a, const JobOutput& b) { return a.key < b.key; });
   auto ref_of = [&](const std::string& n) {
     const auto it = c_ref.find(n);
     return it == c_ref.end() ? kInf : it->second;
   };
   // rows.csv / rows.json
   std::ostringstream csv;
-  csv << "scenario,planner,seed,deadline,time,solved,cost,c_ref,gap,iterations,vertices_T,vertices_Te,"
+  csv << "scenario,planner,seed,deadline,time,solved,cost,c_ref,gap,iterations,vertices_T,vertices_"
+         "Te,"
          "ce_extensions,long_extensions\n";
   json rows = json::array();
   for (const auto& j : jobs)
     for (const auto& r : j.rows) {
       const double ref = ref_of(j.key.scenario);
       const double gap = gap_of(r.solved ? r.cost : kInf, ref);
-      csv << csv_escape(j.key.scenario) << "," << csv_escape(j.key.planner) << "," << j.key.seed << "," << fmt(r.deadline)
-          << "," << fmt(r.time) << "," << (r.solved ? 1 : 0) << "," << fmt(r.solved ? r.cost : kInf) << "," << fmt(ref)
-          << "," << fmt(gap) << "," << r.iterations << "," << r.vertices_t << "," << r.vertices_te << ","
-          << r.ce_extensions << "," << r.long_extensions << "\n";
-      rows.push_back({{"scenario", j.key.scenario}, {"planner", j.key.planner}, {"seed", j.key.seed},
-                      {"deadline", r.deadline}, {"time", r.time}, {"solved", r.solved},
-                      {"cost", num_or_null(r.solved ? r.cost : kInf)}, {"c_ref", num_or_null(ref)},
-                      {"gap", num_or_null(gap)}, {"iterations", r.iterations}, {"vertices_T", r.vertices_t},
-                      {"vertices_Te", r.vertices_te}, {"ce_extensions", r.ce_extensions},
+      csv << csv_escape(j.key.scenario) << "," << csv_escape(j.key.planner) << "," << j.key.seed
+          << "," << fmt(r.deadline) << "," << fmt(r.time) << "," << (r.solved ? 1 : 0) << ","
+          << fmt(r.solved ? r.cost : kInf) << "," << fmt(ref) << "," << fmt(gap) << ","
+          << r.iterations << "," << r.vertices_t << "," << r.vertices_te << "," << r.ce_extensions
+          << "," << r.long_extensions << "\n";
+      rows.push_back({{"scenario", j.key.scenario},
+                      {"planner", j.key.planner},
+                      {"seed", j.key.seed},
+                      {"deadline", r.deadline},
+                      {"time", r.time},
+                      {"solved", r.solved},
+                      {"cost", num_or_null(r.solved ? r.cost : kInf)},
+                      {"c_ref", num_or_null(ref)},
+                      {"gap", num_or_null(gap)},
+                      {"iterations", r.iterations},
+                      {"vertices_T", r.vertices_t},
+                      {"vertices_Te", r.vertices_te},
+                      {"ce_extensions", r.ce_extensions},
                       {"long_extensions", r.long_extensions}});
     }
   write_file(out_dir / "rows.csv", csv.str());
@@ -697,60 +768,75 @@ void write_outputs(const fs::path& out_dir, const json& header, std::vector<JobO
   for (const auto& j : jobs) runs.push_back(j.to_json());
   json refs = json::object();
   for (const auto& [k, v] : c_ref) refs[k] = num_or_null(v);
-  write_file(out_dir / "rows.json",
-             json{{"carrt_version", version()}, {"suite", header.at("suite")}, {"c_ref", refs}, {"rows", rows},
-                  {"runs", runs}}
-                     .dump(1) +
-                 "\n");
+  write_file(out_dir / "rows.json", json{{"carrt_version", version()},
+                                         {"suite", header.at("suite")},
+                                         {"c_ref", refs},
+                                         {"rows", rows},
+                                         {"runs", runs}}
+                                            .dump(1) +
+                                        "\n");
   // traces.csv
   std::ostringstream tr;
   tr << "scenario,planner,seed,t,iterations,cost,gap\n";
   for (const auto& j : jobs)
     for (const auto& e : j.trace)
-      tr << csv_escape(j.key.scenario) << "," << csv_escape(j.key.planner) << "," << j.key.seed << "," << fmt(e.t)
-         << "," << e.iterations << "," << fmt(e.cost) << "," << fmt(gap_of(e.cost, ref_of(j.key.scenario))) << "\n";
+      tr << csv_escape(j.key.scenario) << "," << csv_escape(j.key.planner) << "," << j.key.seed
+         << "," << fmt(e.t) << "," << e.iterations << "," << fmt(e.cost) << ","
+         << fmt(gap_of(e.cost, ref_of(j.key.scenario))) << "\n";
   write_file(out_dir / "traces.csv", tr.str());
   // summary.csv / summary.md
   const auto summary = summarize(jobs, c_ref);
   std::ostringstream sc;
-  sc << "scenario,planner,deadline,c_ref,runs,solved,success_rate,cost_median,cost_q1,cost_q3,gap_median,gap_q1,"
-        "gap_q3,cost_mean,cost_std,t_first_median,n_first,t_5pct_median,n_5pct,t_1pct_median,n_1pct\n";
+  sc << "scenario,planner,deadline,c_ref,runs,solved,success_rate,cost_median,cost_q1,cost_q3,gap_"
+        "median,gap_q1,"
+        "gap_q3,cost_mean,cost_std,t_first_median,n_first,t_5pct_median,n_5pct,t_1pct_median,n_"
+        "1pct\n";
   for (const auto& s : summary)
-    sc << csv_escape(s.scenario) << "," << csv_escape(s.planner) << "," << fmt(s.deadline) << "," << fmt(s.c_ref) << ","
-       << s.runs << "," << s.solved << "," << fmt(static_cast<double>(s.solved) / static_cast<double>(s.runs)) << ","
-       << fmt(s.cost_median) << "," << fmt(s.cost_q1) << "," << fmt(s.cost_q3) << "," << fmt(s.gap_median) << ","
-       << fmt(s.gap_q1) << "," << fmt(s.gap_q3) << "," << fmt(s.cost_mean) << "," << fmt(s.cost_std) << ","
-       << fmt(s.t_first) << "," << s.n_first << "," << fmt(s.t_5pct) << "," << s.n_5pct << "," << fmt(s.t_1pct) << ","
-       << s.n_1pct << "\n";
+    sc << csv_escape(s.scenario) << "," << csv_escape(s.planner) << "," << fmt(s.deadline) << ","
+       << fmt(s.c_ref) << "," << s.runs << "," << s.solved << ","
+       << fmt(static_cast<double>(s.solved) / static_cast<double>(s.runs)) << ","
+       << fmt(s.cost_median) << "," << fmt(s.cost_q1) << "," << fmt(s.cost_q3) << ","
+       << fmt(s.gap_median) << "," << fmt(s.gap_q1) << "," << fmt(s.gap_q3) << ","
+       << fmt(s.cost_mean) << "," << fmt(s.cost_std) << "," << fmt(s.t_first) << "," << s.n_first
+       << "," << fmt(s.t_5pct) << "," << s.n_5pct << "," << fmt(s.t_1pct) << "," << s.n_1pct
+       << "\n";
   write_file(out_dir / "summary.csv", sc.str());
   std::ostringstream md;
   md << "# Benchmark summary: suite '" << header.at("suite").value("name", "suite") << "'\n\n"
      << "Medians over seeds with the interquartile range [Q1, Q3]; an unsolved run counts as +inf. "
-        "Gap = (cost - c_ref) / c_ref. Times to the first solution and to within 5 % / 1 % of c_ref are "
+        "Gap = (cost - c_ref) / c_ref. Times to the first solution and to within 5 % / 1 % of "
+        "c_ref are "
         "medians over the runs, from the anytime trace (reached/runs in brackets).\n";
   std::string current;
   for (std::size_t i = 0; i < summary.size(); ++i) {
     const auto& s = summary[i];
     if (s.scenario != current) {
       current = s.scenario;
-      md << "\n## " << s.scenario << " (c_ref " << (std::isfinite(s.c_ref) ? fmt(s.c_ref, "%.6g") : "unknown")
-         << ")\n\n| planner | deadline | solved | cost median [Q1, Q3] | gap median [Q1, Q3] |\n|---|---|---|---|---|\n";
+      md << "\n## " << s.scenario << " (c_ref "
+         << (std::isfinite(s.c_ref) ? fmt(s.c_ref, "%.6g") : "unknown")
+         << ")\n\n| planner | deadline | solved | cost median [Q1, Q3] | gap median [Q1, Q3] "
+            "|\n|---|---|---|---|---|\n";
       for (std::size_t k = i; k < summary.size() && summary[k].scenario == current; ++k) {
         const auto& r = summary[k];
         auto c = [](double v) { return std::isfinite(v) ? fmt(v, "%.6g") : std::string("inf"); };
-        md << "| " << r.planner << " | " << fmt(r.deadline, "%g") << " s | " << r.solved << "/" << r.runs << " | "
-           << c(r.cost_median) << " [" << c(r.cost_q1) << ", " << c(r.cost_q3) << "] | " << pct(r.gap_median) << " ["
-           << pct(r.gap_q1) << ", " << pct(r.gap_q3) << "] |\n";
+        md << "| " << r.planner << " | " << fmt(r.deadline, "%g") << " s | " << r.solved << "/"
+           << r.runs << " | " << c(r.cost_median) << " [" << c(r.cost_q1) << ", " << c(r.cost_q3)
+           << "] | " << pct(r.gap_median) << " [" << pct(r.gap_q1) << ", " << pct(r.gap_q3)
+           << "] |\n";
       }
-      md << "\n| planner | success (last deadline) | first solution | within 5 % | within 1 % |\n|---|---|---|---|---|\n";
+      md << "\n| planner | success (last deadline) | first solution | within 5 % | within 1 % "
+            "|\n|---|---|---|---|---|\n";
       std::string last_planner;
       for (std::size_t k = i; k < summary.size() && summary[k].scenario == current; ++k) {
         const auto& r = summary[k];
-        const bool last = k + 1 == summary.size() || summary[k + 1].scenario != current || summary[k + 1].planner != r.planner;
+        const bool last = k + 1 == summary.size() || summary[k + 1].scenario != current ||
+                          summary[k + 1].planner != r.planner;
         if (!last) continue;
-        md << "| " << r.planner << " | " << fmt(100.0 * static_cast<double>(r.solved) / static_cast<double>(r.runs), "%.0f")
-           << " % | " << secs(r.t_first, r.n_first, r.runs) << " | " << secs(r.t_5pct, r.n_5pct, r.runs) << " | "
-           << secs(r.t_1pct, r.n_1pct, r.runs) << " |\n";
+        md << "| " << r.planner << " | "
+           << fmt(100.0 * static_cast<double>(r.solved) / static_cast<double>(r.runs), "%.0f")
+           << " % | " << secs(r.t_first, r.n_first, r.runs) << " | "
+           << secs(r.t_5pct, r.n_5pct, r.runs) << " | " << secs(r.t_1pct, r.n_1pct, r.runs)
+           << " |\n";
       }
     }
   }
@@ -761,7 +847,8 @@ void write_outputs(const fs::path& out_dir, const json& header, std::vector<JobO
     std::vector<const JobOutput*> mine;
     for (const auto& j : jobs)
       if (j.key.scenario == sc_.name) mine.push_back(&j);
-    if (!mine.empty()) write_file(out_dir / "ompl" / (sc_.name + ".log"), ompl_log(sc_, header, mine));
+    if (!mine.empty())
+      write_file(out_dir / "ompl" / (sc_.name + ".log"), ompl_log(sc_, header, mine));
   }
 }
 
@@ -771,21 +858,25 @@ namespace {
 
 class Progress {
  public:
-  Progress(std::size_t total, bool enabled) : total_(total), enabled_(enabled && total > 0), tty_(isatty(2) == 1) {}
+  Progress(std::size_t total, bool enabled)
+      : total_(total), enabled_(enabled && total > 0), tty_(isatty(2) == 1) {}
   void tick(const JobKey& key) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++done_;
     if (!enabled_) return;
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double el =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const double eta = el / static_cast<double>(done_) * static_cast<double>(total_ - done_);
     const int width = 30;
     const int filled = static_cast<int>(width * done_ / total_);
     if (tty_) {
-      std::fprintf(stderr, "\r[%s%s] %zu/%zu jobs, %.0f s elapsed, ~%.0f s left  %-40.40s", std::string(filled, '#').c_str(),
-                   std::string(width - filled, '.').c_str(), done_, total_, el, eta, key.str().c_str());
+      std::fprintf(stderr, "\r[%s%s] %zu/%zu jobs, %.0f s elapsed, ~%.0f s left  %-40.40s",
+                   std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+                   done_, total_, el, eta, key.str().c_str());
       if (done_ == total_) std::fprintf(stderr, "\n");
     } else if (done_ == total_ || done_ * 10 / total_ != (done_ - 1) * 10 / total_) {
-      std::fprintf(stderr, "carrt bench: %zu/%zu jobs, %.0f s elapsed, ~%.0f s left\n", done_, total_, el, eta);
+      std::fprintf(stderr, "carrt bench: %zu/%zu jobs, %.0f s elapsed, ~%.0f s left\n", done_,
+                   total_, el, eta);
     }
     std::fflush(stderr);
   }
@@ -797,7 +888,8 @@ class Progress {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-std::map<std::string, double> resolve_c_ref(const Suite& suite, std::vector<PreparedScenario>& scenarios,
+std::map<std::string, double> resolve_c_ref(const Suite& suite,
+                                            std::vector<PreparedScenario>& scenarios,
                                             const fs::path& out_dir, unsigned threads) {
   const fs::path cache_file = out_dir / "c_ref.json";
   json cache = json::object();
@@ -818,17 +910,21 @@ std::map<std::string, double> resolve_c_ref(const Suite& suite, std::vector<Prep
     auto& s = scenarios[i];
     if (suite.scenarios[i].c_ref) {
       s.c_ref = *suite.scenarios[i].c_ref;
-    } else if (cache.contains(s.name) && cache[s.name].is_object() && cache[s.name].value("file", "") == s.file.string() &&
+    } else if (cache.contains(s.name) && cache[s.name].is_object() &&
+               cache[s.name].value("file", "") == s.file.string() &&
                cache[s.name].value("source", "") == "reference") {
       s.c_ref = num_from(cache[s.name]["c_ref"]);
     } else {
-      std::fprintf(stderr, "carrt bench: c_ref of %s: running the reference solver once (cached in %s)\n",
+      std::fprintf(stderr,
+                   "carrt bench: c_ref of %s: running the reference solver once (cached in %s)\n",
                    s.name.c_str(), cache_file.c_str());
       ReferenceSettings rs;
       rs.threads = threads;
       const ReferenceResult r = reference_solve(s.scenario, rs);
       s.c_ref = r.cost;
-      cache[s.name] = {{"c_ref", num_or_null(r.cost)}, {"file", s.file.string()}, {"source", "reference"},
+      cache[s.name] = {{"c_ref", num_or_null(r.cost)},
+                       {"file", s.file.string()},
+                       {"source", "reference"},
                        {"time_s", r.time_s}};
       changed = true;
     }
@@ -843,7 +939,8 @@ std::map<std::string, double> resolve_c_ref(const Suite& suite, std::vector<Prep
 
 }  // namespace
 
-RunReport run_suite(const Suite& suite, const RunOptions& options, const std::vector<Backend>& backends) {
+RunReport run_suite(const Suite& suite, const RunOptions& options,
+                    const std::vector<Backend>& backends) {
   const auto t0 = std::chrono::steady_clock::now();
   if (options.out_dir.empty()) throw InputError("--out: an output directory is required");
   // Planner names -> job functions; a name no backend claims must parse as a carrt planner.
@@ -857,7 +954,8 @@ RunReport run_suite(const Suite& suite, const RunOptions& options, const std::ve
       parse_planner_kind(p);
     } catch (const InputError& e) {
       std::string hint;
-      if (p.rfind("ompl-", 0) == 0) hint = "; OMPL planners run with carrt_ompl bench (built when OMPL is installed)";
+      if (p.rfind("ompl-", 0) == 0)
+        hint = "; OMPL planners run with carrt_ompl bench (built when OMPL is installed)";
       fail("planners[" + std::to_string(i) + "]", e.what() + hint);
     }
     fn_of[p] = carrt_job_fn();
@@ -873,13 +971,15 @@ RunReport run_suite(const Suite& suite, const RunOptions& options, const std::ve
     if (std::find(names.begin(), names.end(), p.name) != names.end())
       fail("scenarios[" + std::to_string(i) + "]", "a second scenario named '" + p.name + "'");
     if (p.name.find_first_of("/\\") != std::string::npos || p.name.empty())
-      fail("scenarios[" + std::to_string(i) + "]", "scenario name '" + p.name + "' cannot name an output file");
+      fail("scenarios[" + std::to_string(i) + "]",
+           "scenario name '" + p.name + "' cannot name an output file");
     names.push_back(p.name);
     scenarios.push_back(std::move(p));
   }
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
-  if (ec) throw InputError("--out: cannot create '" + options.out_dir.string() + "': " + ec.message());
+  if (ec)
+    throw InputError("--out: cannot create '" + options.out_dir.string() + "': " + ec.message());
   const fs::path journal_file = options.out_dir / "journal.jsonl";
   json header;
   std::set<JobKey> done;
@@ -892,17 +992,24 @@ RunReport run_suite(const Suite& suite, const RunOptions& options, const std::ve
     const JournalContents c = read_journal(journal_file);
     if (c.header.value("suite", json()) != suite.to_json())
       throw InputError("journal '" + journal_file.string() +
-                       "' belongs to a different suite (scenarios, planners, seeds, deadlines or settings differ); "
+                       "' belongs to a different suite (scenarios, planners, seeds, deadlines or "
+                       "settings differ); "
                        "use a new --out directory");
     header = c.header;
     for (const auto& j : c.jobs) done.insert(j.key);
     good_bytes = c.good_bytes;
   } else {
-    header = {{"format", "carrt-bench-journal"}, {"version", 1},     {"carrt_version", carrt::version()},
-              {"suite", suite.to_json()},        {"host", host_name()}, {"started", iso_now()},
+    header = {{"format", "carrt-bench-journal"},
+              {"version", 1},
+              {"carrt_version", carrt::version()},
+              {"suite", suite.to_json()},
+              {"host", host_name()},
+              {"started", iso_now()},
               {"cpu", cpu_info()}};
   }
-  const unsigned workers = options.jobs > 0 ? options.jobs : static_cast<unsigned>(tbb::this_task_arena::max_concurrency());
+  const unsigned workers = options.jobs > 0
+                               ? options.jobs
+                               : static_cast<unsigned>(tbb::this_task_arena::max_concurrency());
   const auto c_ref = resolve_c_ref(suite, scenarios, options.out_dir, workers);
   std::map<std::string, const PreparedScenario*> by_name;
   for (const auto& s : scenarios) by_name[s.name] = &s;
@@ -915,10 +1022,12 @@ RunReport run_suite(const Suite& suite, const RunOptions& options, const std::ve
   report.total = all.size();
   report.skipped = all.size() - todo.size();
   if (report.skipped > 0)
-    std::fprintf(stderr, "carrt bench: resuming: %zu of %zu jobs are in the journal\n", report.skipped, report.total);
+    std::fprintf(stderr, "carrt bench: resuming: %zu of %zu jobs are in the journal\n",
+                 report.skipped, report.total);
   {
     Journal journal(journal_file, header, exists, good_bytes);
-    const std::size_t n_run = options.stop_after > 0 ? std::min(options.stop_after, todo.size()) : todo.size();
+    const std::size_t n_run =
+        options.stop_after > 0 ? std::min(options.stop_after, todo.size()) : todo.size();
     Progress progress(n_run, options.progress);
     std::atomic<std::size_t> claimed{0};
     tbb::task_arena arena(static_cast<int>(workers));
@@ -953,14 +1062,16 @@ RunReport run_suite(const Suite& suite, const RunOptions& options, const std::ve
 // ---- presets and the command line ---------------------------------------------
 
 namespace {
-const char* const kSharedNames[] = {"p1-s1",   "p1-s2",    "p1-s3",     "p1-s4",  "p1o-s1", "p1o-s2", "p1o-s3", "p1o-s4",
-                                    "p2-hill", "p2-mixed", "p2-valley", "p2c-s1", "p2c-s2", "p2c-s3", "p2c-s4"};
+const char* const kSharedNames[] = {"p1-s1",     "p1-s2",  "p1-s3",  "p1-s4",   "p1o-s1",
+                                    "p1o-s2",    "p1o-s3", "p1o-s4", "p2-hill", "p2-mixed",
+                                    "p2-valley", "p2c-s1", "p2c-s2", "p2c-s3",  "p2c-s4"};
 }
 
 Suite quick_suite(const fs::path& dir) {
   Suite s;
   s.name = "quick";
-  for (const char* n : {"p1o-s2", "p2-valley"}) s.scenarios.push_back({dir / "shared" / (std::string(n) + ".json"), {}});
+  for (const char* n : {"p1o-s2", "p2-valley"})
+    s.scenarios.push_back({dir / "shared" / (std::string(n) + ".json"), {}});
   s.scenarios.push_back({dir / "toy-valley.json", {}});
   s.planners = {"rrt", "rrtstar", "carrt-w", "carrt-m", "scerrt", "tcerrt"};
   s.seeds = {1, 2, 3};
@@ -971,7 +1082,8 @@ Suite quick_suite(const fs::path& dir) {
 Suite full_suite(const fs::path& dir) {
   Suite s;
   s.name = "full";
-  for (const char* n : kSharedNames) s.scenarios.push_back({dir / "shared" / (std::string(n) + ".json"), {}});
+  for (const char* n : kSharedNames)
+    s.scenarios.push_back({dir / "shared" / (std::string(n) + ".json"), {}});
   s.planners = {"rrt", "rrtstar", "carrt-w", "carrt-m", "scerrt", "tcerrt"};
   for (std::uint64_t k = 1; k <= 20; ++k) s.seeds.push_back(k);
   s.deadlines = {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10};
@@ -979,20 +1091,30 @@ Suite full_suite(const fs::path& dir) {
 }
 
 void add_cli_options(CLI::App& sub, CliOptions& o) {
-  sub.add_option("suite", o.suite_file, "Suite JSON file (docs/benchmarks.md); or use --quick / --full");
-  sub.add_flag("--quick", o.quick, "Preset: 3 scenarios x 6 planners x 3 seeds, deadlines up to 0.5 s (CI; < 2 min)");
-  sub.add_flag("--full", o.full, "Preset: the 15 shared scenarios x 6 planners x 20 seeds, deadlines 0.01 ... 10 s");
-  sub.add_option("--out", o.run.out_dir, "Output directory (journal, rows, summary, OMPL logs)")->required();
+  sub.add_option("suite", o.suite_file,
+                 "Suite JSON file (docs/benchmarks.md); or use --quick / --full");
+  sub.add_flag("--quick", o.quick,
+               "Preset: 3 scenarios x 6 planners x 3 seeds, deadlines up to 0.5 s (CI; < 2 min)");
+  sub.add_flag("--full", o.full,
+               "Preset: the 15 shared scenarios x 6 planners x 20 seeds, deadlines 0.01 ... 10 s");
+  sub.add_option("--out", o.run.out_dir, "Output directory (journal, rows, summary, OMPL logs)")
+      ->required();
   sub.add_option("--jobs", o.run.jobs, "Parallel jobs (0: all cores)")->capture_default_str();
-  sub.add_flag("--resume", o.run.resume, "Continue the journal in --out: run only the jobs it lacks");
+  sub.add_flag("--resume", o.run.resume,
+               "Continue the journal in --out: run only the jobs it lacks");
   sub.add_option("--scenarios", o.scenarios, "Scenario files (replace the suite's)");
   sub.add_option("--planners", o.planners, "Planner names (replace the suite's)")->delimiter(',');
   sub.add_option("--seeds", o.seeds, "Seeds 1..N (replace the suite's)");
-  sub.add_option("--deadlines", o.deadlines, "Deadlines in seconds, increasing (replace the suite's)")->delimiter(',');
-  sub.add_option("--threads-per-job", o.threads_per_job, "Worker threads per solve (default: the suite's, 1)");
+  sub.add_option("--deadlines", o.deadlines,
+                 "Deadlines in seconds, increasing (replace the suite's)")
+      ->delimiter(',');
+  sub.add_option("--threads-per-job", o.threads_per_job,
+                 "Worker threads per solve (default: the suite's, 1)");
   sub.add_option("--iterations", o.iterations, "Iteration limit per job (0: none; for tests)");
-  sub.add_option("--scenario-dir", o.scenario_dir, "Where the presets find shared/ and toy-valley.json");
-  sub.add_option("--stop-after", o.run.stop_after, "Stop after N new jobs (exit code 3), as a kill would");
+  sub.add_option("--scenario-dir", o.scenario_dir,
+                 "Where the presets find shared/ and toy-valley.json");
+  sub.add_option("--stop-after", o.run.stop_after,
+                 "Stop after N new jobs (exit code 3), as a kill would");
   sub.add_flag("--no-progress", o.no_progress, "No progress bar on stderr");
 }
 
@@ -1000,7 +1122,8 @@ Suite suite_from_cli(const CliOptions& o, const std::vector<Backend>& backends) 
   const int sources = (o.quick ? 1 : 0) + (o.full ? 1 : 0) + (o.suite_file.empty() ? 0 : 1);
   if (sources > 1) throw InputError("bench: give one of SUITE.json, --quick or --full");
   fs::path dir = o.scenario_dir.empty() ? fs::path(CARRT_SCENARIO_DIR) : fs::path(o.scenario_dir);
-  if (o.scenario_dir.empty() && !fs::exists(dir / "shared") && fs::exists("scenarios/shared")) dir = "scenarios";
+  if (o.scenario_dir.empty() && !fs::exists(dir / "shared") && fs::exists("scenarios/shared"))
+    dir = "scenarios";
   json j;
   fs::path base = fs::current_path();
   if (o.quick || o.full) {
@@ -1009,14 +1132,19 @@ Suite suite_from_cli(const CliOptions& o, const std::vector<Backend>& backends) 
     std::vector<std::string> kept;
     for (const auto& p : preset.planners) {
       bool known = false;
-      for (const auto& b : backends) known = known || std::find(b.planners.begin(), b.planners.end(), p) != b.planners.end();
+      for (const auto& b : backends)
+        known = known || std::find(b.planners.begin(), b.planners.end(), p) != b.planners.end();
       try {
         parse_planner_kind(p);
         known = true;
       } catch (const InputError&) {
       }
-      if (known) kept.push_back(p);
-      else std::fprintf(stderr, "carrt bench: planner '%s' is not in this build; the preset runs without it\n", p.c_str());
+      if (known)
+        kept.push_back(p);
+      else
+        std::fprintf(stderr,
+                     "carrt bench: planner '%s' is not in this build; the preset runs without it\n",
+                     p.c_str());
     }
     preset.planners = kept;
     j = preset.to_json();
@@ -1030,9 +1158,13 @@ Suite suite_from_cli(const CliOptions& o, const std::vector<Backend>& backends) 
     }
     base = fs::path(o.suite_file).parent_path();
   } else {
-    j = {{"planners", {"rrt", "rrtstar", "carrt-w", "carrt-m"}}, {"seeds", 5}, {"deadlines", {0.01, 0.1, 1.0}}};
+    j = {{"planners", {"rrt", "rrtstar", "carrt-w", "carrt-m"}},
+         {"seeds", 5},
+         {"deadlines", {0.01, 0.1, 1.0}}};
   }
-  if (!j.is_object()) throw InputError("suite file '" + o.suite_file + "': suite field '(top level)': must be a JSON object");
+  if (!j.is_object())
+    throw InputError("suite file '" + o.suite_file +
+                     "': suite field '(top level)': must be a JSON object");
   // Flags replace suite fields; relative --scenarios are relative to the working directory.
   if (!o.scenarios.empty()) {
     json sc = json::array();
@@ -1044,7 +1176,8 @@ Suite suite_from_cli(const CliOptions& o, const std::vector<Backend>& backends) 
   if (!o.deadlines.empty()) j["deadlines"] = o.deadlines;
   if (o.threads_per_job > 0) j["threads_per_job"] = o.threads_per_job;
   if (o.iterations > 0) j["max_iterations"] = o.iterations;
-  if (!j.contains("scenarios") && o.suite_file.empty()) throw InputError("bench: no scenarios (give SUITE.json, --quick, --full or --scenarios)");
+  if (!j.contains("scenarios") && o.suite_file.empty())
+    throw InputError("bench: no scenarios (give SUITE.json, --quick, --full or --scenarios)");
   try {
     return parse_suite(j, base);
   } catch (const InputError& e) {
@@ -1059,12 +1192,15 @@ int run_cli(const CliOptions& o, const std::vector<Backend>& backends) {
   ro.progress = !o.no_progress;
   const RunReport r = run_suite(suite, ro, backends);
   if (!r.complete) {
-    std::fprintf(stderr, "carrt bench: stopped after %zu new jobs; %zu of %zu are in the journal (rerun with --resume)\n",
+    std::fprintf(stderr,
+                 "carrt bench: stopped after %zu new jobs; %zu of %zu are in the journal (rerun "
+                 "with --resume)\n",
                  r.ran, r.skipped + r.ran, r.total);
     return 3;
   }
-  std::printf("carrt bench: %zu jobs (%zu run now, %zu from the journal) in %.1f s; results in %s\n", r.total, r.ran,
-              r.skipped, r.wall_s, ro.out_dir.c_str());
+  std::printf(
+      "carrt bench: %zu jobs (%zu run now, %zu from the journal) in %.1f s; results in %s\n",
+      r.total, r.ran, r.skipped, r.wall_s, ro.out_dir.c_str());
   return 0;
 }
 

@@ -48,8 +48,8 @@ struct Suite {
   std::vector<ScenarioSpec> scenarios;
   std::vector<std::string> planners;  // names for parse_planner_kind or a Backend
   std::vector<std::uint64_t> seeds;
-  std::vector<double> deadlines;  // strictly increasing, > 0; the largest is each job's budget
-  unsigned threads_per_job = 1;   // PlannerSettings::threads of each solve
+  std::vector<double> deadlines;     // strictly increasing, > 0; the largest is each job's budget
+  unsigned threads_per_job = 1;      // PlannerSettings::threads of each solve
   std::uint64_t max_iterations = 0;  // 0: none; > 0 bounds every job (tests)
   /// Planner setting overrides: {"*": {...}, "<planner>": {...}}, PlannerSettings
   /// field names (docs/planners.md); "*" applies to all, a planner's own block wins.
@@ -82,7 +82,7 @@ struct DeadlineRow {
   double deadline = 0;  // requested, seconds
   double time = 0;      // when recorded (< deadline when the solve ended earlier)
   bool solved = false;
-  double cost = kInf;   // best cost then (+inf when unsolved)
+  double cost = kInf;  // best cost then (+inf when unsolved)
   std::uint64_t iterations = 0;
   std::uint64_t vertices_t = 0;
   std::uint64_t vertices_te = 0;
@@ -96,12 +96,13 @@ struct JobOutput {
   std::vector<DeadlineRow> rows;  // one per suite deadline, in order
   std::vector<TraceEntry> trace;  // strict improvements of the best cost
   bool solved = false;            // final state
-  double cost = kInf;             // final cost (carrt: the planner's, checked with check_path; OMPL: recomputed)
-  bool path_valid = false;        // check_path accepted the final path
-  double path_length = 0;         // metres
+  double cost =
+      kInf;  // final cost (carrt: the planner's, checked with check_path; OMPL: recomputed)
+  bool path_valid = false;  // check_path accepted the final path
+  double path_length = 0;   // metres
   std::uint64_t iterations = 0;
   std::uint64_t vertices_te = 0;
-  double time_s = 0;  // solve time
+  double time_s = 0;                            // solve time
   std::map<std::string, std::string> settings;  // effective planner settings, for the OMPL log
 
   nlohmann::json to_json() const;
@@ -198,15 +199,17 @@ struct SummaryRow {
 
 /// Summary rows in (scenario, planner, deadline) order from job outputs (any
 /// order) and c_ref by scenario name.
-std::vector<SummaryRow> summarize(const std::vector<JobOutput>& jobs, const std::map<std::string, double>& c_ref);
+std::vector<SummaryRow> summarize(const std::vector<JobOutput>& jobs,
+                                  const std::map<std::string, double>& c_ref);
 
 // ---- outputs -------------------------------------------------------------------
 
 /// Writes rows.csv, rows.json, traces.csv, summary.csv, summary.md and
 /// ompl/<scenario>.log into `out_dir` from the jobs (sorted by key first).
 /// `header` is the journal header (host, start time, suite).
-void write_outputs(const std::filesystem::path& out_dir, const nlohmann::json& header, std::vector<JobOutput> jobs,
-                   const std::map<std::string, double>& c_ref, const std::vector<PreparedScenario>& scenarios);
+void write_outputs(const std::filesystem::path& out_dir, const nlohmann::json& header,
+                   std::vector<JobOutput> jobs, const std::map<std::string, double>& c_ref,
+                   const std::vector<PreparedScenario>& scenarios);
 
 /// The OMPL 1.5 benchmark log (ompl::tools::Benchmark::saveResultsToStream's
 /// format) of one scenario's jobs, sorted by key.
@@ -217,9 +220,9 @@ std::string ompl_log(const PreparedScenario& scenario, const nlohmann::json& hea
 
 struct RunOptions {
   std::filesystem::path out_dir;
-  unsigned jobs = 0;        // parallel jobs; 0: all cores
-  bool resume = false;      // continue the journal in out_dir
-  bool progress = true;     // progress bar on stderr
+  unsigned jobs = 0;           // parallel jobs; 0: all cores
+  bool resume = false;         // continue the journal in out_dir
+  bool progress = true;        // progress bar on stderr
   std::size_t stop_after = 0;  // > 0: stop after this many new jobs (exit code 3), as if killed
 };
 
@@ -233,7 +236,8 @@ struct RunReport {
 /// there), runs every job not yet in the journal over `jobs` workers, and writes
 /// the outputs when all are done. Throws InputError for a bad suite, an unknown
 /// planner, an existing journal without `resume`, or a journal of another suite.
-RunReport run_suite(const Suite& suite, const RunOptions& options, const std::vector<Backend>& backends);
+RunReport run_suite(const Suite& suite, const RunOptions& options,
+                    const std::vector<Backend>& backends);
 
 // ---- command line --------------------------------------------------------------
 
