@@ -22,12 +22,12 @@ if(ompl_FOUND OR OMPL_FOUND)
   target_link_libraries(carrt_ompl PRIVATE carrt_bench ${OMPL_LIBRARIES})
   if(CARRT_BUILD_TESTS)
     # Smoke run: every OMPL planner and one carrt planner, one seed, 0.2 s, on a P1 and a P2 scenario.
+    # (A fresh output directory each run: an existing journal is only continued with --resume.)
     add_test(NAME carrt_ompl_smoke
-             COMMAND carrt_ompl bench --no-progress --out ${CMAKE_CURRENT_BINARY_DIR}/ompl_smoke --seeds 1
-                     --deadlines 0.05,0.2 --jobs 2
-                     --planners ompl-rrtstar,ompl-informed-rrtstar,ompl-bitstar,ompl-trrt,carrt-w
-                     --scenarios ${PROJECT_SOURCE_DIR}/scenarios/shared/p1o-s2.json
-                                 ${PROJECT_SOURCE_DIR}/scenarios/toy-valley.json)
+             COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/ompl_smoke' && '$<TARGET_FILE:carrt_ompl>' bench \
+--no-progress --out '${CMAKE_CURRENT_BINARY_DIR}/ompl_smoke' --seeds 1 --deadlines 0.05,0.2 --jobs 2 \
+--planners ompl-rrtstar,ompl-informed-rrtstar,ompl-bitstar,ompl-trrt,carrt-w \
+--scenarios '${PROJECT_SOURCE_DIR}/scenarios/shared/p1o-s2.json' '${PROJECT_SOURCE_DIR}/scenarios/toy-valley.json'")
     set_tests_properties(carrt_ompl_smoke PROPERTIES TIMEOUT 120)
   endif()
 else()

@@ -888,6 +888,8 @@ class Progress {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+}  // namespace
+
 std::map<std::string, double> resolve_c_ref(const Suite& suite,
                                             std::vector<PreparedScenario>& scenarios,
                                             const fs::path& out_dir, unsigned threads) {
@@ -937,13 +939,9 @@ std::map<std::string, double> resolve_c_ref(const Suite& suite,
   return refs;
 }
 
-}  // namespace
-
-RunReport run_suite(const Suite& suite, const RunOptions& options,
-                    const std::vector<Backend>& backends) {
-  const auto t0 = std::chrono::steady_clock::now();
-  if (options.out_dir.empty()) throw InputError("--out: an output directory is required");
-  // Planner names -> job functions; a name no backend claims must parse as a carrt planner.
+std::map<std::string, JobFn> job_functions(const Suite& suite,
+                                           const std::vector<Backend>& backends) {
+  // A name no backend claims must parse as a carrt planner.
   std::map<std::string, JobFn> fn_of;
   for (std::size_t i = 0; i < suite.planners.size(); ++i) {
     const std::string& p = suite.planners[i];
@@ -960,7 +958,11 @@ RunReport run_suite(const Suite& suite, const RunOptions& options,
     }
     fn_of[p] = carrt_job_fn();
   }
-  // Scenarios: loaded once, names unique (they key the jobs and the output files).
+  return fn_of;
+}
+
+std::vector<PreparedScenario> prepare_scenarios(const Suite& suite) {
+  // Loaded once; names unique (they key the jobs and name the output files).
   std::vector<PreparedScenario> scenarios;
   std::vector<std::string> names;
   for (std::size_t i = 0; i < suite.scenarios.size(); ++i) {
@@ -976,6 +978,17 @@ RunReport run_suite(const Suite& suite, const RunOptions& options,
     names.push_back(p.name);
     scenarios.push_back(std::move(p));
   }
+  return scenarios;
+}
+
+RunReport run_suite(const Suite& suite, const RunOptions& options,
+                    const std::vector<Backend>& backends) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (options.out_dir.empty()) throw InputError("--out: an output directory is required");
+  const std::map<std::string, JobFn> fn_of = job_functions(suite, backends);
+  std::vector<PreparedScenario> scenarios = prepare_scenarios(suite);
+  std::vector<std::string> names;
+  for (const auto& p : scenarios) names.push_back(p.name);
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec)

@@ -218,6 +218,24 @@ std::string ompl_log(const PreparedScenario& scenario, const nlohmann::json& hea
 
 // ---- running -------------------------------------------------------------------
 
+/// Planner name -> job function: a backend's if one names it, else the carrt
+/// planners (any name parse_planner_kind accepts). Throws InputError naming
+/// "planners[i]" for an unknown name, before any job runs.
+std::map<std::string, JobFn> job_functions(const Suite& suite,
+                                           const std::vector<Backend>& backends);
+/// Loads every scenario of the suite once. Throws InputError for a scenario that
+/// does not load, or two scenarios with the same name (names key the jobs and files).
+std::vector<PreparedScenario> prepare_scenarios(const Suite& suite);
+/// c_ref of every scenario (sets PreparedScenario::c_ref too): the suite's value,
+/// else `out_dir`/c_ref.json when it holds one for the same file, else
+/// reference_solve with `threads` workers, written back to that cache.
+std::map<std::string, double> resolve_c_ref(const Suite& suite,
+                                            std::vector<PreparedScenario>& scenarios,
+                                            const std::filesystem::path& out_dir, unsigned threads);
+// (An MPI driver, issue 8: every rank calls job_functions and prepare_scenarios;
+// rank 0 resolves c_ref, hands out suite_jobs(), appends the returned JobOutput
+// records to the Journal and calls write_outputs.)
+
 struct RunOptions {
   std::filesystem::path out_dir;
   unsigned jobs = 0;           // parallel jobs; 0: all cores
