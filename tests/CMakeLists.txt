@@ -88,3 +88,28 @@ else()
   message(STATUS "carrt: rendering tests skipped (no python3 with matplotlib and numpy; "
                  "apt-get install python3-matplotlib python3-numpy)")
 endif()
+
+# The benchmark runner (tools/bench_runner.cc, `carrt bench`).
+carrt_add_test(bench_runner_test bench_runner_test.cc)
+target_link_libraries(bench_runner_test PRIVATE carrt_bench)
+# `carrt bench` end to end: a tiny iteration-bounded suite (outputs, OMPL logs read by
+# ompl_benchmark_statistics when installed, figures) and a sweep killed with SIGKILL
+# and resumed (tests/bench_e2e_test.py).
+if(Python3_Interpreter_FOUND)
+  set(carrt_bench_python ${Python3_EXECUTABLE})
+  if(carrt_render_python)
+    set(carrt_bench_python ${carrt_render_python})  # with matplotlib: the figures are checked too
+  endif()
+  foreach(case quick-like kill)
+    add_test(NAME bench_e2e_${case}
+             COMMAND ${carrt_bench_python} ${CMAKE_CURRENT_SOURCE_DIR}/bench_e2e_test.py ${case}
+                     --carrt $<TARGET_FILE:carrt> --source-dir ${PROJECT_SOURCE_DIR}
+                     --work-dir ${CMAKE_CURRENT_BINARY_DIR}/bench_e2e)
+    set_tests_properties(bench_e2e_${case} PROPERTIES TIMEOUT 300)
+  endforeach()
+endif()
+# What CI runs of the benchmark suite: the --quick preset (about a minute on 2 cores;
+# time-limited, so it checks that the sweep completes, not its numbers).
+add_test(NAME bench_quick
+         COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/bench_quick' && '$<TARGET_FILE:carrt>' bench --quick --jobs 2 --no-progress --out '${CMAKE_CURRENT_BINARY_DIR}/bench_quick'")
+set_tests_properties(bench_quick PROPERTIES TIMEOUT 240)
