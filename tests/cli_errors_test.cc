@@ -508,3 +508,15 @@ TEST_F(CliErrors, ReferenceRejectsBadSettings) {
   expect_error(run("reference " + scenario + " --spacing -1"), {"spacing"});
   expect_error(run("reference " + quoted((dir_ / "missing.json").string())), {"cannot be read"});
 }
+
+// ---- fuzzer findings (tests/fuzz, docs/hardening.md) ----
+
+// nlohmann-json throws out_of_range (not parse_error) for a number beyond a double:
+// this ended as "internal error", exit code 1.
+TEST_F(CliErrors, NumberOverflowingADoubleIsAnInputError) {
+  write_text(dir_ / "cost.csv", flat_csv);
+  std::string text = base_scenario().dump();
+  text.replace(text.find("[1.0,1.0]"), 9, "[1e99999,1.0]");
+  write_text(dir_ / "s.json", text);
+  expect_error(plan_file(dir_ / "s.json"), {"s.json", "malformed JSON", "number overflow"});
+}

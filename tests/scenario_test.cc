@@ -2,13 +2,17 @@
 // errors), the bilinear map (exact at grid points, clamped outside), the "gp"
 // map (reproducible, rescaled to its range), and the shipped scenarios.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <streambuf>
 #include <string>
 #include <vector>
 
@@ -343,6 +347,150 @@ TEST_F(ScenarioTest, ShippedP1S1IsA301By301Costmap) {
   EXPECT_EQ(s.map->rows, 301u);
   EXPECT_EQ(s.map->cols, 301u);
   EXPECT_GE(s.map->min_value(), 0.0);
+}
+
+}  // namespace
+}  // namespace carrt
+
+// ---- hostile input: the loader's limits (docs/scenario-format.md, "Limits"; docs/hardening.md) ----
+
+namespace carrt {
+namespace {
+
+// An endless CSV: rows of `cols` zeros, generated on the fly so the test holds no big buffer.
+class EndlessCsv : public std::streambuf {
+ public:
+  explicit EndlessCsv(std::size_t cols) {
+    for (std::size_t j = 0; j < cols; ++j) row_ += j ? ",0" : "0";
+    row_ += '\n';
+  }
+
+ protected:
+  int_type underflow() override {
+    setg(row_.data(), row_.data(), row_.data() + row_.size());
+    return traits_type::to_int_type(row_[0]);
+  }
+
+ private:
+  std::string row_;
+};
+
+TEST_F(ScenarioTest, CsvFromAStreamMatchesTheFileReader) {
+  const std::string text = "1,2,3\r\n\n 4 ,5,6\n";
+  const auto from_file = read_grid_csv(write("g.csv", text), unit_bounds);
+  std::istringstream in(text);
+  const auto from_stream = read_grid_csv(in, unit_bounds, "in-memory");
+  EXPECT_EQ(from_stream.rows, from_file.rows);
+  EXPECT_EQ(from_stream.cols, from_file.cols);
+  EXPECT_EQ(from_stream.values, from_file.values);
+  std::istringstream bad("1,2\n3,x\n");
+  EXPECT_NE(error_of([&] { read_grid_csv(bad, unit_bounds, "in-memory"); }).find("grid file 'in-memory': row 2, column 2"),
+            std::string::npos);
+}
+
+// Review finding: strtod stops at a NUL byte and the reader took it for the end of the
+// line, so "1,2<NUL>garbage" silently became the row 1,2.
+TEST_F(ScenarioTest, CsvWithAnEmbeddedNulByteIsRejected) {
+  const std::string text("1,2\n3,4\0,junk\n", 14);
+  const std::string m = error_of([&] { read_grid_csv(write("nul.csv", text), unit_bounds); });
+  EXPECT_NE(m.find("row 2, column 2: unexpected character"), std::string::npos) << m;
+}
+
+// Review finding: a grid "file" that is a device or a FIFO made the loader read forever
+// (/dev/zero: one endless line) or block in open() (a FIFO without a writer).
+TEST_F(ScenarioTest, GridThatIsNotARegularFileIsRejected) {
+  const std::string dev = error_of([&] { read_grid_csv("/dev/zero", unit_bounds); });
+  EXPECT_NE(dev.find("not a regular file"), std::string::npos) << dev;
+  const fs::path fifo = dir_ / "fifo.csv";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  write("s.json", plane_json({{"file", "fifo.csv"}}).dump());
+  const std::string m = error_of([&] { load_scenario(dir_ / "s.json"); });
+  EXPECT_NE(m.find("fifo.csv"), std::string::npos) << m;
+  EXPECT_NE(m.find("not a regular file"), std::string::npos) << m;
+}
+
+TEST_F(ScenarioTest, GridFileAboveTheByteLimitIsRejectedBeforeReading) {
+  const fs::path big = dir_ / "big.csv";
+  write("big.csv", "1,2\n3,4\n");
+  fs::resize_file(big, kMaxGridFileBytes + 1);  // sparse: no disk space, no reading
+  const std::string m = error_of([&] { read_grid_csv(big, unit_bounds); });
+  EXPECT_NE(m.find("larger than the limit of 1073741824 bytes"), std::string::npos) << m;
+}
+
+TEST_F(ScenarioTest, GridWithMoreValuesThanTheLimitIsRejected) {
+  EndlessCsv endless(5000);
+  std::istream in(&endless);
+  const std::string m = error_of([&] { read_grid_csv(in, unit_bounds, "endless"); });
+  EXPECT_NE(m.find("grid file 'endless': more than the limit of 25000000 values"), std::string::npos) << m;
+}
+
+TEST_F(ScenarioTest, ScenarioFileAboveTheByteLimitIsRejected) {
+  write("huge.json", "{}");
+  fs::resize_file(dir_ / "huge.json", kMaxScenarioFileBytes + 1);
+  const std::string m = error_of([&] { load_scenario(dir_ / "huge.json"); });
+  EXPECT_NE(m.find("larger than the limit of 67108864 bytes"), std::string::npos) << m;
+}
+
+TEST_F(ScenarioTest, MoreObstaclesThanTheLimitAreRejected) {
+  write("m.csv", "1,1\n1,1\n");
+  json j = plane_json({{"file", "m.csv"}});
+  j["obstacles"] = json::array();
+  for (std::size_t i = 0; i <= kMaxObstacles; ++i)
+    j["obstacles"].push_back({{"type", "circle"}, {"center", {5.0, 1.0}}, {"radius", 0.1}});
+  const std::string m = error_of([&] { scenario_from_json(j, dir_); });
+  EXPECT_NE(m.find("'obstacles': more than the limit of 10000 obstacles"), std::string::npos) << m;
+  j["obstacles"].erase(j["obstacles"].size() - 1);
+  EXPECT_NO_THROW(scenario_from_json(j, dir_));
+}
+
+TEST_F(ScenarioTest, NumbersAboveTheMagnitudeLimitAreRejected) {
+  write("m.csv", "1,1\n1,1\n");
+  const json base = plane_json({{"file", "m.csv"}});
+  auto msg = [&](auto edit) {
+    json j = base;
+    edit(j);
+    return error_of([&] { scenario_from_json(j, dir_); });
+  };
+  EXPECT_NE(msg([](json& j) { j["space"]["bounds"] = {{-1e300, 1e300}, {-2.0, 4.0}}; })
+                .find("'space.bounds[0][0]': magnitude above the limit of 1e15"),
+            std::string::npos);
+  EXPECT_NE(msg([](json& j) { j["cost"]["epsilon"] = 1e16; }).find("'cost.epsilon': magnitude"), std::string::npos);
+  EXPECT_NO_THROW(scenario_from_json(plane_json({{"file", "m.csv"}}), dir_));
+  write("huge.csv", "1,1\n1,1e16\n");
+  EXPECT_NE(error_of([&] { read_grid_csv(dir_ / "huge.csv", unit_bounds); }).find("row 2, column 2: magnitude"),
+            std::string::npos);
+  write("ok.csv", "1e12,1e12\n1e12,1e15\n");
+  EXPECT_NO_THROW(read_grid_csv(dir_ / "ok.csv", unit_bounds));
+}
+
+TEST_F(ScenarioTest, ValidateRejectsInfiniteBoundsAndHugeMapValuesOfInMemoryScenarios) {
+  auto s = test::plane_scenario(test::grid_from(3, 3, 0.0, 10.0, [](double, double) { return 1.0; }), {1, 1}, {9, 9});
+  EXPECT_NO_THROW(s.validate());
+  auto wide = s;
+  wide.lo[0] = -std::numeric_limits<double>::infinity();
+  EXPECT_NE(error_of([&] { wide.validate(); }).find("'space.bounds': magnitude"), std::string::npos);
+  auto huge = s;
+  huge.map = std::make_shared<const kernels::Grid2>(
+      test::grid_from(3, 3, 0.0, 10.0, [](double, double) { return 1e300; }));
+  EXPECT_NE(error_of([&] { huge.validate(); }).find("'cost.map': holds a value of magnitude"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace carrt
+
+namespace carrt {
+namespace {
+
+// Fuzzer finding (tests/fuzz): nlohmann-json reports a number that overflows a double
+// as out_of_range.406, not as parse_error, so it escaped the loader as an internal error.
+TEST_F(ScenarioTest, NumberOverflowingADoubleIsMalformedJson) {
+  write("m.csv", "1,1\n1,1\n");
+  std::string text = plane_json({{"file", "m.csv"}}).dump();
+  text.replace(text.find("\"start\":[1.0,0.0]"), 17, "\"start\":[5.8372508157e64982,0.0]");
+  write("s.json", text);
+  const std::string m = error_of([&] { load_scenario(dir_ / "s.json"); });
+  EXPECT_NE(m.find("s.json': malformed JSON"), std::string::npos) << m;
+  EXPECT_NE(m.find("number overflow"), std::string::npos) << m;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "carrt/engine/errors.hpp"
 #include "carrt/kernels/rng.hpp"
@@ -47,6 +48,7 @@ double number(const json& v, const std::string& path) {
   if (!v.is_number()) fail_field(path, "must be a number");
   const double d = v.get<double>();
   if (!std::isfinite(d)) fail_field(path, "must be finite");
+  if (!(std::fabs(d) <= kMaxMagnitude)) fail_field(path, "magnitude above the limit of 1e15");
   return d;
 }
 
@@ -115,8 +117,12 @@ std::shared_ptr<const kernels::Grid2> load_map(const json& cost, const std::stri
     // needs a dense n x n kernel factor, so both the total and each axis are capped.
     const double nx = std::max(std::round((b[0][1] - b[0][0]) / res) + 1, 2.0);
     const double ny = std::max(std::round((b[1][1] - b[1][0]) / res) + 1, 2.0);
-    if (!(nx * ny <= 2.5e7) || !(nx <= 5001) || !(ny <= 5001))
-      fail_field(join(mp, "resolution"), "too fine for the bounds (more than 2.5e7 cells or 5001 points along an axis)");
+    // The dense factors and the product L_y Z L_x^T are what cost memory and time
+    // (O(n^2) and O(R C (R + C))), so the axis limit is the binding one.
+    const auto axis = static_cast<double>(kMaxGpAxisPoints);
+    if (!(nx * ny <= static_cast<double>(kMaxGridCells)) || !(nx <= axis) || !(ny <= axis))
+      fail_field(join(mp, "resolution"), "too fine for the bounds (more than the limit of " +
+                                             std::to_string(kMaxGpAxisPoints) + " points along an axis)");
     grid = gaussian_process_grid(seed.get<std::uint64_t>(), ls, res, b, range[0], range[1]);
   } else if (type == "file") {
     const std::string file = string_field(m, mp, "file");
@@ -134,56 +140,98 @@ std::shared_ptr<const kernels::Grid2> load_map(const json& cost, const std::stri
 }  // namespace
 
 kernels::Grid2 read_grid_csv(const std::filesystem::path& file, const double bounds[2][2]) {
-  std::ifstream in(file);
-  if (!in || std::filesystem::is_directory(file))
+  std::error_code ec;
+  const auto status = std::filesystem::status(file, ec);
+  if (ec || !std::filesystem::exists(status) || std::filesystem::is_directory(status))
     throw InputError("grid file '" + file.string() + "': cannot be read");
+  // Opening a FIFO blocks until a writer appears and a device such as /dev/zero never
+  // ends: a grid named by a scenario must be a regular file.
+  if (!std::filesystem::is_regular_file(status))
+    throw InputError("grid file '" + file.string() + "': not a regular file");
+  if (std::filesystem::file_size(file, ec) > kMaxGridFileBytes && !ec)
+    throw InputError("grid file '" + file.string() + "': larger than the limit of " +
+                     std::to_string(kMaxGridFileBytes) + " bytes");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError("grid file '" + file.string() + "': cannot be read");
+  return read_grid_csv(in, bounds, file.string());
+}
+
+kernels::Grid2 read_grid_csv(std::istream& in, const double bounds[2][2], const std::string& name) {
   kernels::Grid2 g;
   g.xmin = bounds[0][0];
   g.xmax = bounds[0][1];
   g.ymin = bounds[1][0];
   g.ymax = bounds[1][1];
-  std::string line;
+  auto fail = [&](std::size_t row, std::size_t col, const char* what) {
+    throw InputError("grid file '" + name + "': row " + std::to_string(row) + ", column " + std::to_string(col) +
+                     ": " + what);
+  };
   std::size_t row = 0;
-  while (std::getline(in, line)) {
+  std::string line;
+  auto parse_line = [&](const char* text, std::size_t n) {
     ++row;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    if (n > 0 && text[n - 1] == '\r') --n;
+    // A copy ends in NUL for strtod, which would otherwise skip the newline into the next row.
+    line.assign(text, n);
+    if (line.find_first_not_of(" \t") == std::string::npos) return;
     std::size_t cols = 0;
     const char* p = line.c_str();
+    // The end of the line, not the first NUL: an embedded NUL byte must not hide the rest of the line.
+    const char* const line_end = p + line.size();
     while (true) {
       char* end = nullptr;
       errno = 0;
       const double v = std::strtod(p, &end);
-      if (end == p) {
-        throw InputError("grid file '" + file.string() + "': row " + std::to_string(row) +
-                         ", column " + std::to_string(cols + 1) + ": not a number");
-      }
-      if (!std::isfinite(v)) {
-        throw InputError("grid file '" + file.string() + "': row " + std::to_string(row) +
-                         ", column " + std::to_string(cols + 1) + ": value is NaN or infinite");
-      }
+      if (end == p) fail(row, cols + 1, "not a number");
+      if (!std::isfinite(v)) fail(row, cols + 1, "value is NaN or infinite");
+      if (!(std::fabs(v) <= kMaxMagnitude)) fail(row, cols + 1, "magnitude above the limit of 1e15");
+      if (g.values.size() >= kMaxGridCells)
+        throw InputError("grid file '" + name + "': more than the limit of " + std::to_string(kMaxGridCells) +
+                         " values");
       g.values.push_back(v);
       ++cols;
       p = end;
       while (*p == ' ' || *p == '\t') ++p;
-      if (*p == '\0') break;
-      if (*p != ',') {
-        throw InputError("grid file '" + file.string() + "': row " + std::to_string(row) +
-                         ", column " + std::to_string(cols) + ": unexpected character");
-      }
+      if (p == line_end) break;
+      if (*p != ',') fail(row, cols, "unexpected character");
       ++p;
     }
     if (g.cols == 0) g.cols = cols;
     if (cols != g.cols) {
-      throw InputError("grid file '" + file.string() + "': ragged rows (row " + std::to_string(row) +
-                       " has " + std::to_string(cols) + " values, the first row " +
-                       std::to_string(g.cols) + ")");
+      throw InputError("grid file '" + name + "': ragged rows (row " + std::to_string(row) + " has " +
+                       std::to_string(cols) + " values, the first row " + std::to_string(g.cols) + ")");
     }
     ++g.rows;
+  };
+  // Read in blocks and count every byte against kMaxGridFileBytes: std::getline on a
+  // stream without newlines (a huge one-line file, a device) would grow one line
+  // until memory runs out.
+  std::string pending;
+  std::uint64_t total = 0;
+  std::vector<char> block(1 << 16);
+  while (true) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (got == 0) break;
+    total += got;
+    if (total > kMaxGridFileBytes)
+      throw InputError("grid file '" + name + "': larger than the limit of " + std::to_string(kMaxGridFileBytes) +
+                       " bytes");
+    // Search only the new bytes for the first newline: rescanning a long pending line
+    // for every block would be quadratic.
+    const std::size_t old_size = pending.size();
+    pending.append(block.data(), got);
+    std::size_t from = 0;
+    for (std::size_t nl = pending.find('\n', old_size); nl != std::string::npos; nl = pending.find('\n', from)) {
+      parse_line(pending.data() + from, nl - from);
+      from = nl + 1;
+    }
+    pending.erase(0, from);
   }
-  if (g.rows == 0) throw InputError("grid file '" + file.string() + "': empty");
-  if (g.rows < 2 || g.cols < 2)
-    throw InputError("grid file '" + file.string() + "': needs at least 2 rows and 2 columns");
+  if (!pending.empty()) parse_line(pending.data(), pending.size());
+  if (in.bad()) throw InputError("grid file '" + name + "': cannot be read");
+  if (g.rows == 0) throw InputError("grid file '" + name + "': empty");
+  if (g.rows < 2 || g.cols < 2) throw InputError("grid file '" + name + "': needs at least 2 rows and 2 columns");
   return g;
 }
 
@@ -252,6 +300,10 @@ kernels::Grid2 gaussian_process_grid(std::uint64_t seed, double length_scale, do
 void PlaneScenario::validate() const {
   for (int k = 0; k < 2; ++k)
     if (!(lo[k] < hi[k])) fail_field("space.bounds", "min must be < max");
+  // In-memory scenarios skip the loader's number checks; an infinite box breaks sampling.
+  for (int k = 0; k < 2; ++k)
+    if (!(std::fabs(lo[k]) <= kMaxMagnitude && std::fabs(hi[k]) <= kMaxMagnitude))
+      fail_field("space.bounds", "magnitude above the limit of 1e15");
   auto inside = [&](const std::array<double, 2>& p) {
     return p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1];
   };
@@ -267,8 +319,12 @@ void PlaneScenario::validate() const {
   if (map->rows < 2 || map->cols < 2 || map->values.size() != map->rows * map->cols)
     fail_field("cost.map", "needs at least 2 rows and 2 columns of values");
   if (!(map->xmin < map->xmax) || !(map->ymin < map->ymax)) fail_field("cost.map.bounds", "min must be < max");
+  for (double v : {map->xmin, map->xmax, map->ymin, map->ymax})
+    if (!(std::fabs(v) <= kMaxMagnitude)) fail_field("cost.map.bounds", "magnitude above the limit of 1e15");
   for (double v : map->values)
     if (!std::isfinite(v)) fail_field("cost.map", "holds a NaN or infinite value");
+  for (double v : map->values)
+    if (!(std::fabs(v) <= kMaxMagnitude)) fail_field("cost.map", "holds a value of magnitude above the limit of 1e15");
   if (cost_type == CostType::Integral)
     for (double v : map->values)
       if (v < 0) fail_field("cost.map", "cost map holds a negative value");
@@ -301,6 +357,9 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
   if (j.contains("obstacles")) {
     const json& obs = j.at("obstacles");
     if (!obs.is_array()) fail_field("obstacles", "must be an array");
+    // Every collision check visits every obstacle, so the count bounds the cost of each edge.
+    if (obs.size() > kMaxObstacles)
+      fail_field("obstacles", "more than the limit of " + std::to_string(kMaxObstacles) + " obstacles");
     for (std::size_t i = 0; i < obs.size(); ++i) {
       const std::string p = "obstacles[" + std::to_string(i) + "]";
       const std::string t = string_field(obs[i], p, "type");
@@ -360,13 +419,33 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
 }
 
 PlaneScenario load_scenario(const std::filesystem::path& file) {
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in || std::filesystem::is_directory(file))
     throw InputError("scenario file '" + file.string() + "': cannot be read");
+  // Read with a cap before parsing: the path may be a pipe (carrt plan <(...)), and an
+  // endless or huge stream must end in an error, not in exhausted memory.
+  auto too_large = [&] {
+    return InputError("scenario file '" + file.string() + "': larger than the limit of " +
+                      std::to_string(kMaxScenarioFileBytes) + " bytes");
+  };
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(file, ec) && std::filesystem::file_size(file, ec) > kMaxScenarioFileBytes &&
+      !ec)
+    throw too_large();
+  std::string text;
+  std::vector<char> block(1 << 16);
+  while (true) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (got == 0) break;
+    if (text.size() + got > kMaxScenarioFileBytes) throw too_large();
+    text.append(block.data(), got);
+  }
   json j;
   try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    // Not only parse_error: a number too large for a double ("1e99999") is out_of_range.406.
     throw InputError("scenario file '" + file.string() + "': malformed JSON: " + e.what());
   }
   try {

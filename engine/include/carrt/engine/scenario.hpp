@@ -1,7 +1,10 @@
 #pragma once
 // Scenario files (docs/scenario-format.md): the in-memory form and the loader.
 #include <array>
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
+#include <iosfwd>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -57,6 +60,11 @@ PlaneScenario scenario_from_json(const nlohmann::json& j, const std::filesystem:
 /// Row 0 is y = bounds[1][0] (docs/scenario-format.md, "Grid CSV convention").
 /// Thread-safe; O(file size).
 kernels::Grid2 read_grid_csv(const std::filesystem::path& file, const double bounds[2][2]);
+/// The same reader on an open stream; `name` stands for the file in error messages
+/// ("grid file '<name>': ..."). Reads at most kMaxGridFileBytes, so a stream
+/// without end (a device, a pipe) cannot exhaust memory. Thread-safe for distinct
+/// streams; O(bytes read).
+kernels::Grid2 read_grid_csv(std::istream& in, const double bounds[2][2], const std::string& name);
 /// Writes `grid` in the same convention, 6 significant digits per value. Throws
 /// InputError when the file cannot be written. O(rows x cols).
 void write_grid_csv(const std::filesystem::path& file, const kernels::Grid2& grid);
@@ -67,5 +75,17 @@ void write_grid_csv(const std::filesystem::path& file, const kernels::Grid2& gri
 /// rescaled to [lo, hi]. Same seed, same map on every machine.
 kernels::Grid2 gaussian_process_grid(std::uint64_t seed, double length_scale, double resolution,
                                      const double bounds[2][2], double lo = 0.05, double hi = 1.05);
+
+/// Resource limits of the loader (docs/scenario-format.md, "Limits"): hostile
+/// input is refused with an InputError naming the limit instead of exhausting
+/// memory or time. kMaxMagnitude bounds every number of a scenario and every map
+/// value, so that path costs (products of map values, lengths and physical
+/// constants summed over a path) stay far from double overflow.
+inline constexpr std::size_t kMaxGridCells = 25'000'000;       // values of one grid (file or gp)
+inline constexpr std::size_t kMaxGpAxisPoints = 2001;          // grid points per axis of a "gp" map
+inline constexpr std::uint64_t kMaxGridFileBytes = 1ull << 30;  // bytes read from one grid file
+inline constexpr std::size_t kMaxScenarioFileBytes = 64u << 20;  // bytes of one scenario JSON file
+inline constexpr std::size_t kMaxObstacles = 10'000;            // boxes + circles
+inline constexpr double kMaxMagnitude = 1e15;                   // |number| in a scenario or map
 
 }  // namespace carrt
