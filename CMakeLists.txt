@@ -88,3 +88,10 @@ if(CARRT_BUILD_BENCHMARKS)
   endif()
   add_subdirectory(bench)
 endif()
+
+# libFuzzer target for the scenario loader (tests/fuzz/, docs/hardening.md): a separate
+# clang configuration, built and run by tools/fuzz.sh.
+option(CARRT_FUZZ "Build the libFuzzer target tests/fuzz/scenario_fuzz (clang only)" OFF)
+if(CARRT_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
