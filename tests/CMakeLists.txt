@@ -85,3 +85,10 @@ else()
   message(STATUS "carrt: rendering tests skipped (no python3 with matplotlib and numpy; "
                  "apt-get install python3-matplotlib python3-numpy)")
 endif()
+
+# `carrt plan` on pathological scenarios (tests/pathological_test.cc): solved results
+# are also held against tools/check_result.py when a Python interpreter was found.
+carrt_add_test(pathological_test pathological_test.cc)
+target_compile_definitions(pathological_test PRIVATE
+  CARRT_PYTHON="$<$<BOOL:${Python3_Interpreter_FOUND}>:${Python3_EXECUTABLE}>"
+  CARRT_CHECKER="${PROJECT_SOURCE_DIR}/tools/check_result.py")
