@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# The test suite under sanitizers (docs/hardening.md).
+#   tools/sanitize.sh [asan|tsan|all]      default all
+# asan: build-asan/, the whole suite (tests and benchmark smoke runs) built with
+#       -fsanitize=address,undefined -fno-sanitize-recover=undefined, then every CTest
+#       except install_and_consume (it builds examples/ against the installed static
+#       libraries without the sanitizer runtime, which cannot link).
+# tsan: build-tsan/, -fsanitize=thread, the tests whose planners run worker threads:
+#       Determinism.* and every Parallel* suite in every test binary that has them, and
+#       all of profile_test (CE evaluation on worker tracks, threads = 2). Reports inside
+#       Debian's uninstrumented oneTBB are suppressed by tests/tsan.supp, nothing else.
+# Compiler: $CXX or g++ (GCC 12 and clang 14 both work). Time on the 2-core CI machine,
+# from scratch: asan about 12 min to build and 6 min to run, tsan about 4 min to build
+# and 3 min to run; a rebuild after a small change takes a fraction of that.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+what="${1:-all}"
+case "$what" in asan|tsan|all) ;; *) echo "usage: tools/sanitize.sh [asan|tsan|all]" >&2; exit 2 ;; esac
+"$root/tools/install-deps.sh"
+cxx="${CXX:-g++}"
+jobs="$(nproc)"
+
+configure() {  # configure BUILD_DIR FLAGS
+  local generator=()
+  command -v ninja >/dev/null 2>&1 && [ ! -f "$1/CMakeCache.txt" ] && generator=(-G Ninja)
+  # RelWithDebInfo with our own flags: -O1 keeps the sanitizers fast enough and the
+  # stack traces readable. Portable build: the SIMD and scalar paths are what they
+  # test, not the instruction set.
+  cmake -S "$root" -B "$1" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" \
+    -DCMAKE_CXX_FLAGS="-O1 -g -fno-omit-frame-pointer $2" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="" \
+    -DCARRT_NATIVE=OFF >/dev/null
+}
+
+if [ "$what" = asan ] || [ "$what" = all ]; then
+  build="$root/build-asan"
+  configure "$build" "-fsanitize=address,undefined -fno-sanitize-recover=undefined"
+  cmake --build "$build" --parallel "$jobs"
+  echo "== carrt test suite under AddressSanitizer + UndefinedBehaviorSanitizer ($build)"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir "$build" --output-on-failure --parallel "$jobs" --timeout 900 -E '^install_and_consume$'
+fi
+
+if [ "$what" = tsan ] || [ "$what" = all ]; then
+  build="$root/build-tsan"
+  configure "$build" "-fsanitize=thread"
+  targets=(planner_test profile_test)
+  # Test binaries added later (e.g. parallel_test) are picked up from tests/CMakeLists.txt.
+  for t in $(sed -n 's/^carrt_add_test(\([a-z_]*parallel[a-z_]*\) .*/\1/p' "$root/tests/CMakeLists.txt"); do
+    targets+=("$t")
+  done
+  for t in "${targets[@]}"; do cmake --build "$build" --parallel "$jobs" --target "$t"; done
+  echo "== threaded planner tests under ThreadSanitizer ($build)"
+  export TSAN_OPTIONS="suppressions=$root/tests/tsan.supp halt_on_error=1 second_deadlock_stack=1 history_size=4"
+  for t in "${targets[@]}"; do
+    filter='Determinism.*:Parallel*:*/Parallel*'
+    [ "$t" = profile_test ] && filter='*'
+    echo "-- $t --gtest_filter=$filter"
+    # setarch -R: ThreadSanitizer needs its fixed memory layout, which a kernel with many
+    # bits of mmap randomization can break ("unexpected memory mapping").
+    setarch "$(uname -m)" -R "$build/tests/$t" --gtest_filter="$filter" --gtest_brief=1
+  done
+fi
