@@ -20,6 +20,7 @@
 #include "carrt/engine/result.hpp"
 #include "carrt/engine/settings.hpp"
 #include "carrt/engine/tree.hpp"
+#include "carrt/engine/tsan_annotations.hpp"
 #include "carrt/kernels/cross_entropy.hpp"
 #include "carrt/kernels/polyline_batch.hpp"
 #include "carrt/kernels/rollout_batch.hpp"
@@ -596,12 +597,15 @@ class Planner {
   void evaluate_blocks(std::size_t n, F&& f) {
     constexpr std::size_t W = kernels::simd::kLanes;
     const std::size_t blocks = (n + W - 1) / W;
+    tsan::ForkJoin region;  // TBB's fork/join, told to ThreadSanitizer (no-op otherwise)
     arena_.execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+        region.task_begin();
         const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
         prof_.worker_event(slot, Phase::CeEvaluate, 'B');
         for (std::size_t b = r.begin(); b != r.end(); ++b) f(b * W, std::min(W, n - b * W));
         prof_.worker_event(slot, Phase::CeEvaluate, 'E');
+        region.task_end();
       });
     });
   }
