@@ -9,9 +9,11 @@
 #       Determinism.* and every Parallel* suite in every test binary that has them, and
 #       all of profile_test (CE evaluation on worker tracks, threads = 2). Reports inside
 #       Debian's uninstrumented oneTBB are suppressed by tests/tsan.supp, nothing else.
-# Compiler: $CXX or g++ (GCC 12 and clang 14 both work). Time on the 2-core CI machine,
-# from scratch: asan about 12 min to build and 6 min to run, tsan about 4 min to build
-# and 3 min to run; a rebuild after a small change takes a fraction of that.
+# Compiler: $CXX or g++. Time from scratch, measured on the shared 2-core machine with a
+# load average near 10 (other jobs): asan 55 min wall (17 CPU-min; ctest alone 21 min),
+# tsan 15 min wall (2.5 CPU-min to build, 1.5 min to run); on an idle 2-core CI machine
+# expect about 20 and 5 min. The longest single CTest under ASan is planner_bench_smoke
+# (about 3 min); every test keeps its own --timeout 900.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 what="${1:-all}"
@@ -52,6 +54,16 @@ if [ "$what" = tsan ] || [ "$what" = all ]; then
   for t in "${targets[@]}"; do cmake --build "$build" --parallel "$jobs" --target "$t"; done
   echo "== threaded planner tests under ThreadSanitizer ($build)"
   export TSAN_OPTIONS="suppressions=$root/tests/tsan.supp halt_on_error=1 second_deadlock_stack=1 history_size=4"
+  # The job checks itself first: the suppressions and annotations must leave a clean
+  # region clean and still report a race between task bodies (tests/tsan_selfcheck.cc).
+  "$cxx" -std=c++20 -O1 -g -fsanitize=thread -I"$root/engine/include" "$root/tests/tsan_selfcheck.cc" \
+    -o "$build/tsan_selfcheck" -ltbb
+  setarch "$(uname -m)" -R "$build/tsan_selfcheck" >/dev/null
+  if setarch "$(uname -m)" -R "$build/tsan_selfcheck" racy >"$build/tsan_selfcheck.log" 2>&1; then
+    echo "tools/sanitize.sh: ThreadSanitizer missed the deliberate race of tests/tsan_selfcheck.cc" >&2
+    exit 1
+  fi
+  grep -q "tsan_selfcheck.cc" "$build/tsan_selfcheck.log"
   for t in "${targets[@]}"; do
     filter='Determinism.*:Parallel*:*/Parallel*'
     [ "$t" = profile_test ] && filter='*'
