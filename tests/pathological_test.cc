@@ -91,8 +91,8 @@ class Pathological : public carrt::test::TempDirTest {
     fs::remove(dir_ / "r.json");
     const fs::path log = dir_ / "log.txt";
     const std::string cmd = quoted(CARRT_CLI_PATH) + " plan " + quoted((dir_ / "s.json").string()) +
-                            " --quiet --seed 1 --out " + quoted((dir_ / "r.json").string()) + " " + args + " > " +
-                            quoted(log.string()) + " 2>&1";
+                            " --quiet --seed 1 --out " + quoted((dir_ / "r.json").string()) + " " +
+                            args + " > " + quoted(log.string()) + " 2>&1";
     Outcome o;
     const auto t0 = std::chrono::steady_clock::now();
     const int status = std::system(cmd.c_str());
@@ -125,9 +125,10 @@ class Pathological : public carrt::test::TempDirTest {
     for (const auto& t : r.at("trace")) EXPECT_TRUE(std::isfinite(t.at("cost").get<double>()));
     const std::string python = CARRT_PYTHON;
     if (python.empty()) return;  // no Python found at configure time
-    const std::string cmd = quoted(python) + " " + quoted(CARRT_CHECKER) + " " + quoted((dir_ / "s.json").string()) +
-                            " " + quoted((dir_ / "r.json").string()) + " > " + quoted((dir_ / "check.txt").string()) +
-                            " 2>&1";
+    const std::string cmd = quoted(python) + " " + quoted(CARRT_CHECKER) + " " +
+                            quoted((dir_ / "s.json").string()) + " " +
+                            quoted((dir_ / "r.json").string()) + " > " +
+                            quoted((dir_ / "check.txt").string()) + " 2>&1";
     const int status = std::system(cmd.c_str());
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_text(dir_ / "check.txt");
   }
@@ -173,9 +174,11 @@ TEST_F(Pathological, HugeUniformCostmapGivesFiniteExactCosts) {
       EXPECT_GE(o.result.at("cost").get<double>(), value * (8 * std::sqrt(2.0) - 0.5));
     }
   }
-  const Outcome refused = plan(s, csv(11, 11, [](std::size_t, std::size_t) { return 1e16; }), "--iterations 100");
+  const Outcome refused =
+      plan(s, csv(11, 11, [](std::size_t, std::size_t) { return 1e16; }), "--iterations 100");
   EXPECT_EQ(refused.code, 2) << refused.output;
-  EXPECT_NE(refused.output.find("magnitude above the limit of 1e15"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("magnitude above the limit of 1e15"), std::string::npos)
+      << refused.output;
 }
 
 // (c) The only way from the left half to the right half is a corridor one map cell
@@ -184,10 +187,12 @@ TEST_F(Pathological, HugeUniformCostmapGivesFiniteExactCosts) {
 TEST_F(Pathological, OneCellWideCorridorEndsWithAClearOutcome) {
   const json wall = {box(4.5, 0.0, 5.5, 4.95), box(4.5, 5.05, 5.5, 10.0)};
   const json s = scenario(10, {1, 5}, {9, 5}, 0.5, wall);
-  const std::string map = csv(101, 101, [](std::size_t i, std::size_t) { return i == 50 ? 0.05 : 1.0; });
+  const std::string map =
+      csv(101, 101, [](std::size_t i, std::size_t) { return i == 50 ? 0.05 : 1.0; });
   for (const char* planner : {"rrt", "rrtstar", "carrt-w", "carrt-m"}) {
     SCOPED_TRACE(planner);
-    const Outcome o = plan(s, map, std::string("--planner ") + planner + " --iterations 4000 --time 20");
+    const Outcome o =
+        plan(s, map, std::string("--planner ") + planner + " --iterations 4000 --time 20");
     expect_clear_outcome(o);
     expect_within_budget(o, 20);
     if (o.result.at("solved").get<bool>()) {
@@ -201,7 +206,8 @@ TEST_F(Pathological, OneCellWideCorridorEndsWithAClearOutcome) {
 // ends by its budget and the answer is exact on the fine map.
 TEST_F(Pathological, MillionCellMapEndsByTheBudget) {
   const std::string map = csv(1001, 1001, [](std::size_t i, std::size_t j) {
-    return 0.55 + 0.5 * std::sin(0.013 * static_cast<double>(i)) * std::cos(0.021 * static_cast<double>(j));
+    return 0.55 + 0.5 * std::sin(0.013 * static_cast<double>(i)) *
+                      std::cos(0.021 * static_cast<double>(j));
   });
   const json s = scenario(100, {5, 5}, {95, 90}, 2.0);
   for (const char* planner : {"rrtstar", "carrt-w"}) {

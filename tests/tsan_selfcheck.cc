@@ -21,8 +21,9 @@ int main(int argc, char**) {
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, in.size(), 1), [&](const auto& r) {
         region.task_begin();
-        for (auto i = r.begin(); i != r.end(); ++i) out[i] = in[i] * 2;  // data written before the region
-        if (argc > 1) shared += static_cast<long>(r.size());              // the deliberate race
+        for (auto i = r.begin(); i != r.end(); ++i)
+          out[i] = in[i] * 2;                                 // data written before the region
+        if (argc > 1) shared += static_cast<long>(r.size());  // the deliberate race
         region.task_end();
       });
     });

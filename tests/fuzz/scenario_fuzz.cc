@@ -31,7 +31,8 @@ namespace fs = std::filesystem;
 // One directory per fuzzing process (libFuzzer -jobs/-workers run several).
 const fs::path& work_dir() {
   static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("carrt_fuzz_" + std::to_string(static_cast<long long>(::getpid())));
+    fs::path d = fs::temp_directory_path() /
+                 ("carrt_fuzz_" + std::to_string(static_cast<long long>(::getpid())));
     fs::create_directories(d);
     return d;
   }();
