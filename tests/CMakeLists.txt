@@ -113,3 +113,9 @@ endif()
 add_test(NAME bench_quick
          COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/bench_quick' && '$<TARGET_FILE:carrt>' bench --quick --jobs 2 --no-progress --out '${CMAKE_CURRENT_BINARY_DIR}/bench_quick'")
 set_tests_properties(bench_quick PROPERTIES TIMEOUT 240)
+# `carrt plan` on pathological scenarios (tests/pathological_test.cc): solved results
+# are also held against tools/check_result.py when a Python interpreter was found.
+carrt_add_test(pathological_test pathological_test.cc)
+target_compile_definitions(pathological_test PRIVATE
+  CARRT_PYTHON="$<$<BOOL:${Python3_Interpreter_FOUND}>:${Python3_EXECUTABLE}>"
+  CARRT_CHECKER="${PROJECT_SOURCE_DIR}/tools/check_result.py")
