@@ -85,3 +85,27 @@ else()
   message(STATUS "carrt: rendering tests skipped (no python3 with matplotlib and numpy; "
                  "apt-get install python3-matplotlib python3-numpy)")
 endif()
+
+# `carrt bench --mpi` (docs/cluster.md): the same tiny sweep in one process and
+# under mpiexec -n 1 / 2, with a rank killed, the launcher killed, a rank dying
+# or stuck, each compared with the single-process outputs (tests/bench_mpi_test.py).
+carrt_add_test(bench_mpi_test bench_mpi_test.cc)
+target_link_libraries(bench_mpi_test PRIVATE carrt_bench_nompi)
+if(CARRT_HAVE_MPI AND Python3_Interpreter_FOUND)
+  foreach(case single np2 np1 master_only stop_resume kill_resume kill_launcher dead_rank lost_rank no_flag)
+    add_test(NAME bench_mpi_${case}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_mpi_test.py ${case}
+                     --carrt $<TARGET_FILE:carrt>
+                     --mpiexec ${CARRT_MPIEXEC}
+                     --source-dir ${PROJECT_SOURCE_DIR}
+                     --work-dir ${CMAKE_CURRENT_BINARY_DIR}/bench_mpi)
+    set_tests_properties(bench_mpi_${case} PROPERTIES TIMEOUT 300 RESOURCE_LOCK bench_mpi)
+    if(case STREQUAL "single")
+      set_tests_properties(bench_mpi_${case} PROPERTIES FIXTURES_SETUP carrt_bench_mpi_single)
+    else()
+      set_tests_properties(bench_mpi_${case} PROPERTIES FIXTURES_REQUIRED carrt_bench_mpi_single)
+    endif()
+  endforeach()
+else()
+  message(STATUS "carrt: carrt bench --mpi tests skipped (no MPI or no python3)")
+endif()

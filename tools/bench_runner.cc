@@ -841,9 +841,7 @@ std::map<std::string, double> resolve_c_ref(const Suite& suite, std::vector<Prep
 
 }  // namespace
 
-RunReport run_suite(const Suite& suite, const RunOptions& options, const std::vector<Backend>& backends) {
-  const auto t0 = std::chrono::steady_clock::now();
-  if (options.out_dir.empty()) throw InputError("--out: an output directory is required");
+PreparedSuite prepare_suite(const Suite& suite, const std::vector<Backend>& backends) {
   // Planner names -> job functions; a name no backend claims must parse as a carrt planner.
   std::map<std::string, JobFn> fn_of;
   for (std::size_t i = 0; i < suite.planners.size(); ++i) {
@@ -875,6 +873,26 @@ RunReport run_suite(const Suite& suite, const RunOptions& options, const std::ve
     names.push_back(p.name);
     scenarios.push_back(std::move(p));
   }
+  return {std::move(fn_of), std::move(scenarios), std::move(names)};
+}
+
+JobOutput PreparedSuite::run(const Suite& suite, const JobKey& key) const {
+  const auto it = std::find(names.begin(), names.end(), key.scenario);
+  if (it == names.end()) throw InputError("job " + key.str() + ": no such scenario in the suite");
+  const auto fn = fn_of.find(key.planner);
+  if (fn == fn_of.end()) throw InputError("job " + key.str() + ": no such planner in the suite");
+  JobOutput out = fn->second(scenarios[static_cast<std::size_t>(it - names.begin())], suite, key);
+  out.key = key;
+  return out;
+}
+
+RunReport run_suite(const Suite& suite, const RunOptions& options, const std::vector<Backend>& backends) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (options.out_dir.empty()) throw InputError("--out: an output directory is required");
+  PreparedSuite prepared = prepare_suite(suite, backends);
+  const auto& fn_of = prepared.fn_of;
+  auto& scenarios = prepared.scenarios;
+  const auto& names = prepared.names;
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec) throw InputError("--out: cannot create '" + options.out_dir.string() + "': " + ec.message());
@@ -918,9 +936,16 @@ RunReport run_suite(const Suite& suite, const RunOptions& options, const std::ve
     Journal journal(journal_file, header, exists, good_bytes);
     const std::size_t n_run = options.stop_after > 0 ? std::min(options.stop_after, todo.size()) : todo.size();
     Progress progress(n_run, options.progress);
+    if (options.loop)  // another distribution of the jobs (MPI, bench_mpi.hpp), journalled here
+      report.ran = options.loop(
+          todo, n_run, [&](const JobKey& key) { return prepared.run(suite, key); },
+          [&](const JobOutput& out) {
+            journal.append(out);
+            progress.tick(out.key);
+          });
     std::atomic<std::size_t> claimed{0};
     tbb::task_arena arena(static_cast<int>(workers));
-    arena.execute([&] {
+    if (!options.loop) arena.execute([&] {
       tbb::parallel_for(
           tbb::blocked_range<std::size_t>(0, todo.size(), 1),
           [&](const tbb::blocked_range<std::size_t>& r) {
@@ -935,7 +960,7 @@ RunReport run_suite(const Suite& suite, const RunOptions& options, const std::ve
           },
           tbb::simple_partitioner());
     });
-    report.ran = std::min<std::size_t>(claimed.load(), n_run);
+    if (!options.loop) report.ran = std::min<std::size_t>(claimed.load(), n_run);
   }
   const JournalContents c = read_journal(journal_file);
   std::vector<JobOutput> jobs;

@@ -214,12 +214,35 @@ std::string ompl_log(const PreparedScenario& scenario, const nlohmann::json& hea
 
 // ---- running -------------------------------------------------------------------
 
+/// The suite's planners resolved to job functions and its scenarios loaded once
+/// (names unique), as run_suite runs them; an MPI worker rank runs jobs with it.
+struct PreparedSuite {
+  std::map<std::string, JobFn> fn_of;       // planner name -> job function
+  std::vector<PreparedScenario> scenarios;  // suite order; c_ref not resolved (+inf)
+  std::vector<std::string> names;           // names[i] of scenarios[i]
+  /// Runs one job of the suite (thread-safe, as the job functions are).
+  JobOutput run(const Suite& suite, const JobKey& key) const;
+};
+
+/// Throws InputError for a planner no backend and no carrt planner knows, an
+/// unreadable scenario, or two scenarios with one name.
+PreparedSuite prepare_suite(const Suite& suite, const std::vector<Backend>& backends);
+
+/// Replaces run_suite's local oneTBB loop (the MPI master, bench_mpi.hpp): runs at
+/// most `n_run` of `todo` (key order), with `run` for a job run in this process
+/// (thread-safe) and `record` for every finished job (journal and progress; call
+/// it from one thread at a time). Returns how many jobs were recorded.
+using JobLoop = std::function<std::size_t(const std::vector<JobKey>& todo, std::size_t n_run,
+                                          const std::function<JobOutput(const JobKey&)>& run,
+                                          const std::function<void(const JobOutput&)>& record)>;
+
 struct RunOptions {
   std::filesystem::path out_dir;
   unsigned jobs = 0;        // parallel jobs; 0: all cores
   bool resume = false;      // continue the journal in out_dir
   bool progress = true;     // progress bar on stderr
   std::size_t stop_after = 0;  // > 0: stop after this many new jobs (exit code 3), as if killed
+  JobLoop loop;                // empty: oneTBB over `jobs` local workers
 };
 
 struct RunReport {

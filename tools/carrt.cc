@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "bench_mpi.hpp"
 #include "bench_runner.hpp"
 #include "carrt/engine/api.hpp"
 #include "carrt/engine/reference.hpp"
@@ -365,6 +366,8 @@ int main(int argc, char** argv) {
                                    "Benchmark suite: scenarios x planners x seeds, one solve per job with checkpoints at "
                                    "every deadline; rows, summary and OMPL logs in --out (docs/benchmarks.md)");
   carrt::bench::add_cli_options(*bench, bo);
+  carrt::bench::MpiOptions bmo;
+  carrt::bench::add_mpi_cli_options(*bench, bmo);
   bench->footer("Exit codes: 0 done, 2 bad input, 3 stopped early (--stop-after; continue with --resume).");
 
   try {
@@ -377,7 +380,7 @@ int main(int argc, char** argv) {
     if (*plan) return run_plan(po);
     if (*gen) return run_gen(go);
     if (*reference) return run_reference(refo);
-    if (*bench) return carrt::bench::run_cli(bo, {});
+    if (*bench) return carrt::bench::run_bench_cli(bo, bmo, {});
     if (*render) {
       ro.has_tree = tree_opt->count() > 0;
       ro.has_title = title_opt->count() > 0;
