@@ -276,7 +276,7 @@ def case(a):
         kill_and_resume(a, "kill_launcher", kill_all=False)
     elif a.case in ("dead_rank", "lost_rank"):
         out = fresh(a, a.case)
-        if a.case == "dead_rank":  # rank 1 _exit()s when handed its second job
+        if a.case == "dead_rank":  # rank 1 _exit()s when handed a job after its first result
             extra, want = ["--mpi-test-fail", "exit"], "terminated by SIGTERM (an MPI rank died"
         else:  # rank 1 stops answering; the master gives up after --mpi-timeout
             extra, want = ["--mpi-test-fail", "hang", "--mpi-timeout", "2"], "rank 1 holds job"

@@ -118,6 +118,20 @@ void check(int rc, const char* what) {
                            " failed: " + std::string(buf, static_cast<std::size_t>(len)));
 }
 
+/// Sleeps between polls when nothing happened: 50 us doubling to 1 ms. Open MPI's
+/// blocking calls spin on a core, which would take it from the jobs.
+class Backoff {
+ public:
+  void idle() {
+    std::this_thread::sleep_for(delay_);
+    delay_ = std::min(delay_ * 2, chr::microseconds(1000));
+  }
+  void reset() { delay_ = chr::microseconds(50); }
+
+ private:
+  chr::microseconds delay_{50};
+};
+
 /// MPI_Init_thread / MPI_Finalize and a private communicator whose errors return
 /// (checked by check()) instead of aborting inside the library.
 class Session {
@@ -140,6 +154,17 @@ class Session {
       parent_ = ::getppid();
   }
   ~Session() {
+    // MPI_Finalize synchronises the ranks while spinning on a core; wait for the
+    // others here with test-and-sleep instead (rank 0 may still write outputs).
+    MPI_Request req;
+    if (MPI_Ibarrier(comm_, &req) == MPI_SUCCESS) {
+      int done = 0;
+      Backoff backoff;
+      while (MPI_Test(&req, &done, MPI_STATUS_IGNORE) == MPI_SUCCESS && !done) {
+        exit_if_orphaned();
+        backoff.idle();
+      }
+    }
     MPI_Comm_free(&comm_);
     MPI_Finalize();
   }
@@ -198,22 +223,10 @@ class Session {
   pid_t parent_ = 0;  // 0: not started by a launcher
 };
 
-/// Sleeps between polls when nothing happened: 50 us doubling to 1 ms. Open MPI's
-/// blocking calls spin on a core, which would take it from the jobs.
-class Backoff {
- public:
-  void idle() {
-    std::this_thread::sleep_for(delay_);
-    delay_ = std::min(delay_ * 2, chr::microseconds(1000));
-  }
-  void reset() { delay_ = chr::microseconds(50); }
-
- private:
-  chr::microseconds delay_{50};
-};
-
-/// `slots` jobs at a time on oneTBB worker threads of one arena; the caller's
-/// (MPI) thread only starts them and collects what finished.
+/// `threads` jobs at a time on oneTBB worker threads of one arena, and as many
+/// queued behind them (the look-ahead: a thread that finishes starts its next job
+/// without waiting for a round trip to rank 0); the caller's (MPI) thread only
+/// starts jobs and collects what finished.
 class LocalSlots {
  public:
   struct Finished {
@@ -222,13 +235,14 @@ class LocalSlots {
     std::string error;  // when the job threw
   };
 
-  LocalSlots(unsigned slots, std::function<JobOutput(const JobKey&)> run)
-      : slots_(slots),
+  LocalSlots(unsigned threads, std::function<JobOutput(const JobKey&)> run)
+      : threads_(threads),
         // The calling thread stays outside the arena (it talks MPI), so every slot
         // needs a worker thread of its own: no slot reserved for it, and a thread
         // pool that large even when mpirun bound the rank to fewer cores.
-        control_(tbb::global_control::max_allowed_parallelism, std::max<std::size_t>(slots, 1) + 1),
-        arena_(static_cast<int>(std::max(slots, 1u)), 0),
+        control_(tbb::global_control::max_allowed_parallelism,
+                 std::max<std::size_t>(threads, 1) + 1),
+        arena_(static_cast<int>(std::max(threads, 1u)), 0),
         run_(std::move(run)) {}
   ~LocalSlots() {
     // Enqueued jobs refer to this object: wait for them (outputs are dropped here
@@ -240,7 +254,10 @@ class LocalSlots {
   LocalSlots(const LocalSlots&) = delete;
   LocalSlots& operator=(const LocalSlots&) = delete;
 
-  unsigned free() const { return slots_ - running_; }
+  unsigned threads() const { return threads_; }
+  /// Jobs that may still be started: threads plus look-ahead, minus those held.
+  unsigned free() const { return 2 * threads_ - running_; }
+  /// Jobs started and not yet collected (running or queued).
   unsigned running() const { return running_; }
 
   void start(const JobKey& key) {
@@ -265,7 +282,7 @@ class LocalSlots {
   }
 
  private:
-  unsigned slots_;
+  unsigned threads_;
   unsigned running_ = 0;  // touched by the calling thread only
   tbb::global_control control_;
   tbb::task_arena arena_;
@@ -293,9 +310,10 @@ unsigned slots_of(unsigned jobs) {
 
 // Master: what it knows about each worker rank.
 struct Peer {
-  bool hello = false;  // sent its slot count (or failed to start)
-  unsigned slots = 0, free = 0, retired = 0;
-  std::map<JobKey, Clock::time_point> held;  // jobs handed out, not yet answered
+  bool hello = false;                          // sent its thread count (or failed to start)
+  unsigned threads = 0;                        // jobs it runs at a time
+  unsigned tokens = 0, free = 0, retired = 0;  // jobs it may hold (threads + look-ahead)
+  std::map<JobKey, Clock::time_point> held;    // jobs handed out, not yet answered
 };
 
 class Master {
@@ -348,7 +366,7 @@ class Master {
       for (int r = 1; r < s_.size(); ++r) {
         Peer& p = peers_[static_cast<std::size_t>(r)];
         for (; p.free > 0; --p.free, ++p.retired) s_.send(r, kTagNone, "");
-        all = all && p.hello && p.retired == p.slots;
+        all = all && p.hello && p.retired == p.tokens;
       }
       if (all) return;
       s_.exit_if_orphaned();
@@ -381,28 +399,38 @@ class Master {
         busy = true;
         handle(*msg, record, recorded);
       }
-      while (local.free() > 0)
-        if (auto k = next_job())
-          local.start(*k);
-        else
-          break;
+      // Look-ahead jobs only while more jobs remain than threads run them; in the
+      // tail a job goes only where a thread is idle, so no job waits behind
+      // another while a thread elsewhere has nothing to do.
+      unsigned threads = local.threads();
+      for (const auto& p : peers_) threads += p.threads;
+      auto plenty = [&] { return std::min(todo.size(), n_run) - next > threads; };
+      while (local.free() > 0 && (plenty() || local.running() < local.threads())) {
+        auto k = next_job();
+        if (!k) break;
+        local.start(*k);
+      }
       for (int r = 1; r < s_.size(); ++r) {
         Peer& p = peers_[static_cast<std::size_t>(r)];
         while (p.free > 0) {
-          --p.free;
-          if (auto k = next_job()) {
-            s_.send(r, kTagJob, key_json(*k).dump());
-            p.held[*k] = Clock::now();
-          } else {
+          if (!next_job_possible(next, todo.size(), n_run)) {
+            --p.free;
             s_.send(r, kTagNone, "");
             ++p.retired;
+          } else if (plenty() || p.held.size() < p.threads) {
+            --p.free;
+            const JobKey k = *next_job();
+            s_.send(r, kTagJob, key_json(k).dump());
+            p.held[k] = Clock::now();
+          } else {
+            break;
           }
         }
       }
       bool all_retired = true;
       for (int r = 1; r < s_.size(); ++r) {
         const Peer& p = peers_[static_cast<std::size_t>(r)];
-        all_retired = all_retired && p.hello && p.retired == p.slots;
+        all_retired = all_retired && p.hello && p.retired == p.tokens;
       }
       if (all_retired && local.running() == 0 && !next_job_possible(next, todo.size(), n_run))
         break;
@@ -439,7 +467,8 @@ class Master {
              j.value("input_error", false));
         return;
       }
-      p.slots = p.free = j.at("slots").get<unsigned>();
+      p.threads = j.at("threads").get<unsigned>();
+      p.tokens = p.free = j.at("tokens").get<unsigned>();
       return;
     }
     if (m.tag == kTagResult || m.tag == kTagFail) {
@@ -518,15 +547,17 @@ void worker(const Session& s, const CliOptions& o, const MpiOptions& m,
             .dump());
     return;
   }
-  const unsigned slots = slots_of(o.run.jobs);
-  LocalSlots local(slots, [&](const JobKey& key) { return prepared->run(*suite, key); });
-  s.send(0, kTagHello, json{{"slots", slots}}.dump());
-  unsigned retired = 0, received = 0;
+  const unsigned threads = slots_of(o.run.jobs);
+  LocalSlots local(threads, [&](const JobKey& key) { return prepared->run(*suite, key); });
+  const unsigned tokens = local.free();
+  s.send(0, kTagHello, json{{"threads", threads}, {"tokens", tokens}}.dump());
+  unsigned retired = 0, answered = 0;
   backoff.reset();
-  while (retired < slots || local.running() > 0) {
+  while (retired < tokens || local.running() > 0) {
     bool busy = false;
     while (auto f = local.poll()) {
       busy = true;
+      ++answered;
       if (f->out)
         s.send(0, kTagResult, f->out->to_json().dump());
       else
@@ -537,9 +568,10 @@ void worker(const Session& s, const CliOptions& o, const MpiOptions& m,
       if (got->tag == kTagNone) {
         ++retired;
       } else if (got->tag == kTagJob) {
-        if (++received == 2 && s.rank() == 1 && !m.test_fail.empty()) {
-          if (m.test_fail == "exit") ::_exit(9);  // dies holding a job, without MPI_Finalize
-          for (;;) ::pause();                     // "hang": never answers again
+        if (answered > 0 && s.rank() == 1 && !m.test_fail.empty()) {
+          // Once its first result is out: dies holding jobs, without MPI_Finalize.
+          if (m.test_fail == "exit") ::_exit(9);
+          for (;;) ::pause();  // "hang": never answers again
         }
         local.start(key_from(json::parse(got->text)));
       } else {
@@ -639,7 +671,15 @@ int run_bench_cli(const CliOptions& o, const MpiOptions& m, const std::vector<Ba
   if (!m.mpi) return run_cli(o, backends);
   const Session s;
   if (s.rank() != 0) {
-    worker(s, o, m, backends);
+    try {
+      worker(s, o, m, backends);
+    } catch (const std::exception& e) {
+      // Rank 0 would wait for this rank's jobs: stop everyone, saying why.
+      std::fprintf(stderr, "carrt bench: rank %d: %s; aborting the sweep (rerun with --resume)\n",
+                   s.rank(), e.what());
+      std::fflush(stderr);
+      s.abort(1);
+    }
     return 0;
   }
   return master(s, o, m, backends);

@@ -30,7 +30,7 @@ struct MpiOptions {
   /// sweep aborts (seconds). -1: 2 x the largest deadline + 60 s; 0: never.
   double timeout_s = -1;
   /// Tests only (hidden option): "exit" or "hang" makes rank 1 _exit(9) or stop
-  /// answering when it is handed its second job.
+  /// answering when it is handed a job after it sent its first result.
   std::string test_fail;
 };
 

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libtbb-dev libnanoflann-dev libxsimd-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
   python3 python3-matplotlib python3-numpy
+  openmpi-bin libopenmpi-dev
 )
 # --bench: also what the benchmark suite's OMPL side by side needs (carrt_ompl):
 # OMPL 1.5.2, ompl_benchmark_statistics (ompl-demos), and the Boost libraries whose
