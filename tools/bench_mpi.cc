@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <list>
 #include <map>
 #include <optional>
 #include <thread>
@@ -157,9 +158,14 @@ class Session {
     // MPI_Finalize synchronises the ranks while spinning on a core; wait for the
     // others here with test-and-sleep instead (rank 0 may still write outputs).
     MPI_Request req;
+    Backoff backoff;
+    try {
+      while (!progress_sends()) backoff.idle();
+    } catch (const std::exception&) {
+      sends_.clear();
+    }
     if (MPI_Ibarrier(comm_, &req) == MPI_SUCCESS) {
       int done = 0;
-      Backoff backoff;
       while (MPI_Test(&req, &done, MPI_STATUS_IGNORE) == MPI_SUCCESS && !done) {
         exit_if_orphaned();
         backoff.idle();
@@ -168,15 +174,31 @@ class Session {
     MPI_Comm_free(&comm_);
     MPI_Finalize();
   }
-  Session(const Session&) = delete;
-  Session& operator=(const Session&) = delete;
+  Session(Session&) = delete;
+  Session& operator=(Session&) = delete;
 
   int rank() const { return rank_; }
   int size() const { return size_; }
 
-  void send(int dest, int tag, const std::string& text) const {
-    check(MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, dest, tag, comm_),
-          "MPI_Send");
+  /// Sends without waiting for the receiver: a large message (a result) goes by
+  /// rendezvous, and a blocking MPI_Send would spin until rank 0 next polls.
+  void send(int dest, int tag, std::string text) {
+    sends_.push_back({std::move(text), MPI_REQUEST_NULL});
+    PendingSend& p = sends_.back();
+    check(MPI_Isend(p.text.data(), static_cast<int>(p.text.size()), MPI_CHAR, dest, tag, comm_,
+                    &p.request),
+          "MPI_Isend");
+    progress_sends();
+  }
+
+  /// Drops the sends that completed; true when none is pending.
+  bool progress_sends() {
+    for (auto it = sends_.begin(); it != sends_.end();) {
+      int done = 0;
+      check(MPI_Test(&it->request, &done, MPI_STATUS_IGNORE), "MPI_Test");
+      it = done ? sends_.erase(it) : std::next(it);
+    }
+    return sends_.empty();
   }
 
   struct Message {
@@ -184,7 +206,8 @@ class Session {
     std::string text;
   };
   /// The next message from `source` if one has arrived (never blocks).
-  std::optional<Message> poll(int source = MPI_ANY_SOURCE) const {
+  std::optional<Message> poll(int source = MPI_ANY_SOURCE) {
+    progress_sends();
     int flag = 0;
     MPI_Status st;
     check(MPI_Iprobe(source, MPI_ANY_TAG, comm_, &flag, &st), "MPI_Iprobe");
@@ -221,6 +244,11 @@ class Session {
   MPI_Comm comm_ = MPI_COMM_NULL;
   int rank_ = 0, size_ = 1;
   pid_t parent_ = 0;  // 0: not started by a launcher
+  struct PendingSend {
+    std::string text;  // the buffer must live until the send completes
+    MPI_Request request;
+  };
+  std::list<PendingSend> sends_;
 };
 
 /// `threads` jobs at a time on oneTBB worker threads of one arena, and as many
@@ -318,7 +346,7 @@ struct Peer {
 
 class Master {
  public:
-  explicit Master(const Session& s) : s_(s), peers_(static_cast<std::size_t>(s.size())) {}
+  explicit Master(Session& s) : s_(s), peers_(static_cast<std::size_t>(s.size())) {}
   void set_timeout(double seconds) { timeout_s_ = seconds; }
 
   /// The JobLoop of run_suite: dispatches `todo` to the local and the remote
@@ -512,14 +540,14 @@ class Master {
     }
   }
 
-  const Session& s_;
+  Session& s_;
   std::vector<Peer> peers_;
   double timeout_s_ = 0;
   std::string error_;
   bool error_is_input_ = false;
 };
 
-void worker(const Session& s, const CliOptions& o, const MpiOptions& m,
+void worker(Session& s, const CliOptions& o, const MpiOptions& m,
             const std::vector<Backend>& backends) {
   Backoff backoff;
   Session::Message msg;
@@ -615,7 +643,7 @@ class SigtermMessage {
   struct sigaction old_ {};
 };
 
-int master(const Session& s, const CliOptions& o, const MpiOptions& m,
+int master(Session& s, const CliOptions& o, const MpiOptions& m,
            const std::vector<Backend>& backends) {
   SigtermMessage sigterm;
   Master mst(s);
@@ -669,7 +697,7 @@ int master(const Session& s, const CliOptions& o, const MpiOptions& m,
 int run_bench_cli(const CliOptions& o, const MpiOptions& m, const std::vector<Backend>& backends) {
   run_checked(o, m);
   if (!m.mpi) return run_cli(o, backends);
-  const Session s;
+  Session s;
   if (s.rank() != 0) {
     try {
       worker(s, o, m, backends);
