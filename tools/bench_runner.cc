@@ -981,14 +981,29 @@ std::vector<PreparedScenario> prepare_scenarios(const Suite& suite) {
   return scenarios;
 }
 
+PreparedSuite prepare_suite(const Suite& suite, const std::vector<Backend>& backends) {
+  PreparedSuite p{job_functions(suite, backends), prepare_scenarios(suite), {}};
+  for (const auto& sc : p.scenarios) p.names.push_back(sc.name);
+  return p;
+}
+
+JobOutput PreparedSuite::run(const Suite& suite, const JobKey& key) const {
+  const auto it = std::find(names.begin(), names.end(), key.scenario);
+  if (it == names.end()) throw InputError("job " + key.str() + ": no such scenario in the suite");
+  const auto fn = fn_of.find(key.planner);
+  if (fn == fn_of.end()) throw InputError("job " + key.str() + ": no such planner in the suite");
+  JobOutput out = fn->second(scenarios[static_cast<std::size_t>(it - names.begin())], suite, key);
+  out.key = key;
+  return out;
+}
+
 RunReport run_suite(const Suite& suite, const RunOptions& options,
                     const std::vector<Backend>& backends) {
   const auto t0 = std::chrono::steady_clock::now();
   if (options.out_dir.empty()) throw InputError("--out: an output directory is required");
-  const std::map<std::string, JobFn> fn_of = job_functions(suite, backends);
-  std::vector<PreparedScenario> scenarios = prepare_scenarios(suite);
-  std::vector<std::string> names;
-  for (const auto& p : scenarios) names.push_back(p.name);
+  PreparedSuite prepared = prepare_suite(suite, backends);
+  auto& scenarios = prepared.scenarios;
+  const auto& names = prepared.names;
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec)
@@ -1024,9 +1039,6 @@ RunReport run_suite(const Suite& suite, const RunOptions& options,
                                ? options.jobs
                                : static_cast<unsigned>(tbb::this_task_arena::max_concurrency());
   const auto c_ref = resolve_c_ref(suite, scenarios, options.out_dir, workers);
-  std::map<std::string, const PreparedScenario*> by_name;
-  for (const auto& s : scenarios) by_name[s.name] = &s;
-
   const std::vector<JobKey> all = suite_jobs(suite, names);
   std::vector<JobKey> todo;
   for (const auto& k : all)
@@ -1042,24 +1054,30 @@ RunReport run_suite(const Suite& suite, const RunOptions& options,
     const std::size_t n_run =
         options.stop_after > 0 ? std::min(options.stop_after, todo.size()) : todo.size();
     Progress progress(n_run, options.progress);
+    if (options.loop)  // another distribution of the jobs (MPI, bench_mpi.hpp), journalled here
+      report.ran = options.loop(
+          todo, n_run, [&](const JobKey& key) { return prepared.run(suite, key); },
+          [&](const JobOutput& out) {
+            journal.append(out);
+            progress.tick(out.key);
+          });
     std::atomic<std::size_t> claimed{0};
     tbb::task_arena arena(static_cast<int>(workers));
-    arena.execute([&] {
+    if (!options.loop) arena.execute([&] {
       tbb::parallel_for(
           tbb::blocked_range<std::size_t>(0, todo.size(), 1),
           [&](const tbb::blocked_range<std::size_t>& r) {
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
               if (claimed.fetch_add(1) >= n_run) return;
               const JobKey& key = todo[i];
-              JobOutput out = fn_of.at(key.planner)(*by_name.at(key.scenario), suite, key);
-              out.key = key;
+              const JobOutput out = prepared.run(suite, key);
               journal.append(out);
               progress.tick(key);
             }
           },
           tbb::simple_partitioner());
     });
-    report.ran = std::min<std::size_t>(claimed.load(), n_run);
+    if (!options.loop) report.ran = std::min<std::size_t>(claimed.load(), n_run);
   }
   const JournalContents c = read_journal(journal_file);
   std::vector<JobOutput> jobs;
