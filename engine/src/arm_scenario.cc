@@ -201,19 +201,12 @@ ArmScenario arm_scenario_from_json(const json& j) {
 }
 
 Scenario load_any_scenario(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in || std::filesystem::is_directory(file)) return load_scenario(file);  // its message
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error&) {
-    return load_scenario(file);
-  }
+  const json j = read_scenario_json(file);
   const bool arm = j.is_object() && j.contains("space") && j["space"].is_object() &&
                    j["space"].contains("type") && j["space"]["type"] == "nao_arms";
-  if (!arm) return load_scenario(file);
   try {
-    return arm_scenario_from_json(j);
+    if (arm) return arm_scenario_from_json(j);
+    return scenario_from_json(j, file.parent_path());
   } catch (const InputError& e) {
     throw InputError("scenario file '" + file.string() + "': " + e.what());
   }

@@ -418,7 +418,7 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
   return s;
 }
 
-PlaneScenario load_scenario(const std::filesystem::path& file) {
+nlohmann::json read_scenario_json(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in || std::filesystem::is_directory(file))
     throw InputError("scenario file '" + file.string() + "': cannot be read");
@@ -448,6 +448,11 @@ PlaneScenario load_scenario(const std::filesystem::path& file) {
     // Not only parse_error: a number too large for a double ("1e99999") is out_of_range.406.
     throw InputError("scenario file '" + file.string() + "': malformed JSON: " + e.what());
   }
+  return j;
+}
+
+PlaneScenario load_scenario(const std::filesystem::path& file) {
+  const json j = read_scenario_json(file);
   try {
     return scenario_from_json(j, file.parent_path());
   } catch (const InputError& e) {

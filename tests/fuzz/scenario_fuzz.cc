@@ -4,8 +4,9 @@
 //   even: the payload is a grid CSV, read from memory with read_grid_csv(std::istream&).
 //   odd:  the payload is "<scenario JSON>\0<grid CSV>": both are written to this
 //         process's temporary directory (s.json, grid.csv) and read with
-//         load_scenario, so the JSON parser, scenario_from_json, the file checks
-//         and read_grid_csv(path) all run on fuzzed bytes. The seed corpus
+//         load_any_scenario (what `carrt plan` calls), so the JSON parser, both
+//         scenario kinds' loaders (2-D and Nao arms), the file checks and
+//         read_grid_csv(path) all run on fuzzed bytes. The seed corpus
 //         (tests/fuzz/corpus/) names its grid "grid.csv".
 // carrt::InputError is the expected outcome of bad input; anything else that
 // escapes (another exception, a crash, a sanitizer report, a leak, a timeout) is a
@@ -20,7 +21,9 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <variant>
 
+#include "carrt/engine/arm_scenario.hpp"
 #include "carrt/engine/errors.hpp"
 #include "carrt/engine/scenario.hpp"
 
@@ -66,6 +69,14 @@ void check_scenario(const carrt::PlaneScenario& s) {
   }
 }
 
+void check_scenario(const carrt::ArmScenario& s) {
+  try {
+    s.validate();
+  } catch (const carrt::InputError&) {
+    std::abort();  // the arm loader returned a scenario that its own validation rejects
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -83,7 +94,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       write_file(work_dir() / "s.json", payload, split);
       const std::size_t csv_at = split < n ? split + 1 : n;
       write_file(work_dir() / "grid.csv", payload + csv_at, n - csv_at);
-      check_scenario(carrt::load_scenario(work_dir() / "s.json"));
+      std::visit([](const auto& sc) { check_scenario(sc); }, carrt::load_any_scenario(work_dir() / "s.json"));
     }
   } catch (const carrt::InputError&) {
     // The documented outcome of bad input.

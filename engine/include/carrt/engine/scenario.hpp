@@ -52,6 +52,11 @@ struct PlaneScenario {
 /// for a "gp" map of R x C grid points.
 PlaneScenario load_scenario(const std::filesystem::path& file);
 
+/// Reads and parses a scenario file without interpreting it, under the same size
+/// limit and with the same errors as load_scenario ("cannot be read", "larger than
+/// the limit", "malformed JSON"), each naming the file. Thread-safe; O(file size).
+nlohmann::json read_scenario_json(const std::filesystem::path& file);
+
 /// Builds a scenario from parsed JSON (base_dir resolves relative grid paths).
 /// Same checks and errors as load_scenario, without the file-name prefix.
 PlaneScenario scenario_from_json(const nlohmann::json& j, const std::filesystem::path& base_dir);
