@@ -10,12 +10,12 @@ const carrt::PlaneScenario& p1_scenario() {
   return s;
 }
 
-void run_planner(benchmark::State& state, carrt::PlannerKind kind) {
+void run_planner(benchmark::State& state, carrt::PlannerKind kind, unsigned threads = 1) {
   carrt::PlannerSettings s;
   s.profile = state.range(1) != 0;  // the built-in per-phase profile on (1) or off (0)
   s.time_limit_s = 1e6;
   s.max_iterations = static_cast<std::uint64_t>(state.range(0));
-  s.threads = 1;
+  s.threads = threads;
   std::uint64_t iterations = 0;
   for (auto _ : state) {
     const carrt::PlanResult r = carrt::plan(p1_scenario(), kind, s);
@@ -36,6 +36,22 @@ BENCHMARK(BM_Plan_Rrt)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMil
 BENCHMARK(BM_Plan_RrtStar)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Plan_CarrtW)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Plan_CarrtM)->Args({20000, 1})->Args({20000, 0})->Unit(benchmark::kMillisecond);
+
+// Parallel growth: the same solves on 1 and 2 workers (Args: iterations, profile,
+// threads), timed in wall-clock time, so the speed-up is the ratio of two rows of
+// one run. The results are identical for every thread count.
+void BM_Threads_RrtStar(benchmark::State& state) {
+  run_planner(state, carrt::PlannerKind::RrtStar, static_cast<unsigned>(state.range(2)));
+}
+void BM_Threads_CarrtW(benchmark::State& state) {
+  run_planner(state, carrt::PlannerKind::CarrtW, static_cast<unsigned>(state.range(2)));
+}
+void BM_Threads_CarrtM(benchmark::State& state) {
+  run_planner(state, carrt::PlannerKind::CarrtM, static_cast<unsigned>(state.range(2)));
+}
+BENCHMARK(BM_Threads_RrtStar)->Args({20000, 0, 1})->Args({20000, 0, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Threads_CarrtW)->Args({20000, 0, 1})->Args({20000, 0, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Threads_CarrtM)->Args({20000, 0, 1})->Args({20000, 0, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

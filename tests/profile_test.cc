@@ -64,7 +64,8 @@ TEST_P(ProfileConsistency, CountsMatchStatsAndTimesFitTheWallTime) {
     EXPECT_GE(ph.time_s, 0.0);
     sum += ph.time_s;
   }
-  EXPECT_LE(sum, r.stats.time_s);
+  // Parallel growth sums the exclusive times of the workers: at most threads x wall time.
+  EXPECT_LE(sum, r.stats.time_s * st.threads);
   // Snapshots every 500 iterations, cumulative and growing.
   ASSERT_EQ(r.profile_samples.size(), 4u);
   for (std::size_t i = 0; i < r.profile_samples.size(); ++i) {

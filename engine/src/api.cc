@@ -135,6 +135,12 @@ nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_n
                 {"long_extensions", r.stats.long_extensions},
                 {"standard_extensions", r.stats.standard_extensions},
                 {"time_s", r.stats.time_s}};
+  if (r.stats.speculations_replayed > 0) j["stats"]["speculations_replayed"] = r.stats.speculations_replayed;
+  if (r.stats.commit_s > 0) {
+    j["stats"]["speculate_s"] = r.stats.speculate_s;
+    j["stats"]["commit_s"] = r.stats.commit_s;
+  }
+  if (r.stats.rewire_only_iterations > 0) j["stats"]["rewire_only_iterations"] = r.stats.rewire_only_iterations;
   return j;
 }
 

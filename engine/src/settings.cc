@@ -47,6 +47,8 @@ void PlannerSettings::validate() const {
   require(std::isfinite(ce_min_sigma) && ce_min_sigma > 0, "ce_min_sigma", "must be > 0");
   require(std::isfinite(u_max) && u_max > 0, "u_max", "must be > 0");
   require(std::isfinite(ce_heading_sigma) && ce_heading_sigma >= 0, "ce_heading_sigma", "must be >= 0");
+  require(max_vertices == 0 || max_vertices >= 2, "max_vertices", "must be 0 (unlimited) or >= 2");
+  require(round_samples <= 4096, "round_samples", "must be <= 4096");
   for (std::size_t i = 0; i < checkpoints_s.size(); ++i)
     require(std::isfinite(checkpoints_s[i]) && checkpoints_s[i] > 0 && (i == 0 || checkpoints_s[i] > checkpoints_s[i - 1]),
             "checkpoints_s", "must be finite, > 0 and strictly increasing");

@@ -6,12 +6,15 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <concepts>
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "carrt/engine/cost.hpp"
@@ -19,6 +22,7 @@
 #include "carrt/engine/profile.hpp"
 #include "carrt/engine/result.hpp"
 #include "carrt/engine/settings.hpp"
+#include "carrt/engine/snapshot.hpp"
 #include "carrt/engine/tree.hpp"
 #include "carrt/kernels/cross_entropy.hpp"
 #include "carrt/kernels/polyline_batch.hpp"
@@ -61,8 +65,16 @@ concept PlanningProblem = requires(const P& p, const typename P::State& a) {
 /// first piece into both trees (Plan_DoubleTrees) and the rest into T_e only
 /// (Plan_SingleTree). Edges are straight lines whose costs come from the
 /// problem's exact objective, so every stored cost is the cost of its path.
-/// Threading: one solve at a time per instance; CE samples are evaluated
-/// in parallel on `threads` workers, with results independent of the count.
+///
+/// Parallel growth (threads > 1, docs/parallel.md): rounds of samples are first
+/// speculated on all workers against the frozen trees (Sample, Nearest,
+/// CE_Extend, Fragment, Near, edge costs, collision checks), then committed one
+/// by one in sample order by the exact sequential algorithm, which reuses every
+/// speculative result that is still the right one and computes the rest. Each
+/// sample draws from its own random stream (seed, sample index), so the result
+/// of an iteration-limited solve is the same for every thread count.
+/// Threading: one solve() at a time per instance; best() and cancel() may be
+/// called from any thread at any time, also during solve().
 template <PlanningProblem Problem>
 class Planner {
  public:
@@ -92,58 +104,128 @@ class Planner {
     const double zeta = std::pow(std::numbers::pi, d / 2) / std::tgamma(d / 2 + 1);
     gamma_ = s_.rewire_factor * std::pow(2 * (1 + 1 / d), 1 / d) *
              std::pow(problem_.free_volume() / zeta, 1 / d);
+    const auto workers = static_cast<std::size_t>(arena_.max_concurrency());
+    parallel_ = workers > 1;
+    workers_ = std::vector<PhaseProfiler>(workers);
+    round_ = s_.round_samples > 0 ? s_.round_samples : 8 * workers;
+    if (parallel_) specs_.resize(round_);
     start_clock();
   }
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;
 
-  /// Grows the trees until the time limit or the iteration limit and returns
-  /// the cheapest goal-reaching path of T_e.
+  /// Grows the trees until the time limit, the iteration limit or cancel() and
+  /// returns the cheapest goal-reaching path of T_e.
   PlanResult solve() {
     start_clock();
-    prof_.start(s_.profile || s_.trace || s_.profile_every > 0, t0_,
-                static_cast<std::size_t>(arena_.max_concurrency()));
+    const bool profiling = s_.profile || s_.trace || s_.profile_every > 0;
+    prof_.start(profiling, t0_, workers_.size());
+    for (auto& w : workers_) w.start(profiling, t0_, 0);
     if (tree_.size() == 0) add_vertex(problem_.start, kNoVertex, 0.0, true);
+    publish_best();
     checkpoints_.clear();
     next_checkpoint_ = 0;
     while (stats_.iterations < s_.max_iterations && !out_of_time()) {
+      if (parallel_) {
+        grow_round();
+        continue;
+      }
       if (s_.trace) prof_.set_tracing(trace_this_iteration(stats_.iterations));
-      iterate();
-      ++stats_.iterations;
-      if (s_.profile_every > 0 && stats_.iterations % s_.profile_every == 0) snapshot();
-      if (next_checkpoint_ < s_.checkpoints_s.size()) record_checkpoints(elapsed());
+      iterate(stats_.iterations, nullptr);
+      finish_iteration();
     }
     prof_.set_tracing(false);
     record_checkpoints(kInf);  // the ones the solve did not reach: its final state
     return result();
   }
 
+  /// The best solution so far, copied out of the solver's last published
+  /// snapshot: nothing before a goal is reached. Any thread, lock-free, never
+  /// waits for the solver; O(path length).
+  std::optional<BestSolution> best() const { return board_.read(); }
+  /// Ends a running solve() at its next deadline check (as if its time were
+  /// up); it still returns its best path. Any thread; sticky for this planner.
+  void cancel() noexcept { cancel_.store(true, std::memory_order_relaxed); }
+
   const Tree& tree() const { return tree_; }
-  double near_radius() const {
-    const double n = static_cast<double>(tree_.size()) + 1.0;
-    return gamma_ * std::pow(std::log(n) / n, 1.0 / D);
-  }
+  double near_radius() const { return radius_for(static_cast<double>(tree_.size()) + 1.0); }
   double gamma() const { return gamma_; }
 
   /// CE_Extend from `from` towards `to` with the planner's primitives
   /// (waypoints unless the planner is carrt-m). Public for tests.
   CeOutcome ce_extend(const State& from, const State& to) {
-    if constexpr (kHasUnicycle) {
-      if (kind_ == PlannerKind::CarrtM) return ce_motion(from, to);
-    }
-    return ce_waypoints(from, to);
+    Ctx c{prof_, rng_, scratch_};
+    return ce_extend(c, from, to);
   }
 
  private:
   using Clock = std::chrono::steady_clock;
   static constexpr bool kHasUnicycle = requires { Problem::kHasUnicycle; } && D == 2;
   static constexpr double kInf = std::numeric_limits<double>::infinity();
+  static constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+  static constexpr std::size_t kNoIndex = std::numeric_limits<std::size_t>::max();
+  // Deferring KD block builds near the deadline: a build of the whole index
+  // takes about this long per indexed vertex (nanoflann, 2-D, measured with margin).
+  static constexpr double kMergeSecondsPerVertex = 2e-7;
 
   struct Candidate {
-    std::uint32_t v;
-    double edge;   // J(Line(v, x_new))
-    double total;  // Cost(v) + edge
+    std::uint32_t v;    // the vertex, or kNoVertex for a speculative point not yet inserted
+    const State* p;     // its position
+    double cost;        // Cost(v) when the candidate list was built
+    double edge;        // J(Line(v, x_new)), kUnknown until computed
+    double total;       // Cost(v) + edge (a lower bound while edge is unknown)
+    double rev;         // J(Line(x_new, v)) for direction-dependent costs, kUnknown until computed
     signed char valid;  // -1 unknown, 0 colliding, 1 free
+  };
+
+  /// Buffers of one Choose_Parent / rewiring pass (one per speculation slot and one for the commit).
+  struct Scratch {
+    std::vector<Candidate> cand;
+    std::vector<std::size_t> order;
+    std::vector<std::uint32_t> near;
+    std::vector<spatial::detail::Match> kd;
+    std::vector<std::pair<double, std::uint32_t>> fresh;
+    std::vector<std::size_t> unknown;
+    std::vector<const State*> from_pos;
+    std::vector<double> edges;
+    std::vector<std::size_t> kept;  // gather_candidates: memo candidate -> position in cand
+    bool order_ready = false;       // order already holds the sorted candidates
+  };
+
+  /// Where a step runs: its profiler, its random stream and its buffers.
+  struct Ctx {
+    PhaseProfiler& prof;
+    kernels::Rng& rng;
+    Scratch& s;
+  };
+
+  /// One insertion point prepared against the frozen trees.
+  struct PointMemo {
+    State x{};
+    std::uint32_t from = kNoVertex;  // the frozen vertex it is connected from, unless from_prev
+    bool from_prev = false;          // from the previous fragment point (not yet a vertex)
+    State from_pos{};                // that point
+    bool ok = false;                 // a parent was found in the frozen trees
+    double cost = 0;                 // its cost-to-come there (tentative)
+    std::vector<Candidate> cand;     // from, then Near \ {from} in (distance, id) order
+    std::vector<std::size_t> order;  // cand sorted by Choose_Parent's totals
+  };
+
+  /// One sample's speculative work (docs/parallel.md).
+  struct Speculation {
+    bool done = false;
+    std::size_t slot = 0;         // the worker that ran it
+    kernels::Rng rng{0};          // the sample's stream, right after Sample
+    State x_rand{};
+    std::uint32_t nearest = kNoVertex;
+    bool has_ce = false;
+    CeOutcome ce;
+    std::vector<State> pieces;
+    bool steer_known = false, steer_valid = false;
+    std::vector<PointMemo> points;
+    std::size_t n_points = 0;
+    Profile mark, spent;  // the worker's profile after Nearest; what the rest cost
+    Scratch scratch;
   };
 
   /// The first trace_full_iterations iterations are traced; after that the stride
@@ -160,6 +242,12 @@ class Planner {
     return (it - start) % stride == 0;
   }
 
+  Profile merged_profile() const {
+    Profile p = prof_.profile;
+    for (const auto& w : workers_) p.add(w.profile);
+    return p;
+  }
+
   void snapshot() {
     ProfileSample p;
     p.iterations = stats_.iterations;
@@ -168,7 +256,7 @@ class Planner {
     p.vertices_te = tree_.size();
     p.long_extensions = stats_.long_extensions;
     p.standard_extensions = stats_.standard_extensions;
-    p.profile = prof_.profile;
+    p.profile = merged_profile();
     samples_.push_back(p);
   }
 
@@ -189,82 +277,324 @@ class Planner {
                           std::chrono::duration<double>(std::min(s_.time_limit_s, 1e9)));
   }
   bool carrt() const { return kind_ == PlannerKind::CarrtW || kind_ == PlannerKind::CarrtM; }
-  bool out_of_time() const { return Clock::now() >= deadline_; }
+  bool out_of_time() const { return cancel_.load(std::memory_order_relaxed) || Clock::now() >= deadline_; }
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  bool at_cap() const { return s_.max_vertices > 0 && tree_.size() >= s_.max_vertices; }
+  /// Whether a KD block build (up to the whole index) still fits before the deadline.
+  bool merges_allowed() const {
+    const double left = std::chrono::duration<double>(deadline_ - Clock::now()).count();
+    return left > kMergeSecondsPerVertex * static_cast<double>(tree_.size());
+  }
+  double radius_for(double n) const { return gamma_ * std::pow(std::log(n) / n, 1.0 / D); }
   const spatial::KdIndex<D>& index_t() const { return carrt() ? index_t_ : index_te_; }
   double edge_cost(const State& a, const State& b) const { return problem_.objective.motion_cost(a, b).value; }
+  double heuristic(const State& a, const State& b) const { return problem_.objective.heuristic(a, b).value; }
   static double distance(const State& a, const State& b) {
     double s = 0;
     for (int k = 0; k < D; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
     return std::sqrt(s);
   }
+  static double distance2(const State& a, const State& b) { return spatial::detail::squared_distance<D>(a.data(), b); }
+
+  // ---- Rounds of parallel growth -----------------------------------------------
+  /// Speculates up to round_ samples on all workers against the frozen trees,
+  /// then commits them in sample order. Workers only read the trees; the commit
+  /// runs after they have all finished, so reads and writes never overlap.
+  void grow_round() {
+    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(round_, s_.max_iterations - stats_.iterations));
+    frozen_size_ = tree_.size();
+    r_spec_ = radius_for(std::max(static_cast<double>(frozen_size_) + 1.0, 3.0));  // >= every later radius
+    t_added_.clear();
+    const std::uint64_t first = stats_.iterations;
+    const auto t_begin = Clock::now();
+    arena_.execute([&] {
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, n, 1),
+          [&](const auto& r) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i) speculate(specs_[i], first + i);
+          },
+          tbb::simple_partitioner());
+    });
+    const auto t_commit = Clock::now();
+    for (std::size_t i = 0; i < n && !out_of_time(); ++i) {
+      if (s_.trace) prof_.set_tracing(trace_this_iteration(stats_.iterations));
+      iterate(stats_.iterations, specs_[i].done ? &specs_[i] : nullptr);
+      finish_iteration();
+    }
+    stats_.speculate_s += std::chrono::duration<double>(t_commit - t_begin).count();
+    stats_.commit_s += std::chrono::duration<double>(Clock::now() - t_commit).count();
+  }
+
+  void finish_iteration() {
+    publish_best();
+    ++stats_.iterations;
+    if (s_.profile_every > 0 && stats_.iterations % s_.profile_every == 0) snapshot();
+    if (next_checkpoint_ < s_.checkpoints_s.size()) record_checkpoints(elapsed());
+  }
+
+  /// A worker's read-only pass over sample `index`: everything iterate() will
+  /// need that depends only on the frozen trees, stored in sp.
+  void speculate(Speculation& sp, std::uint64_t index) {
+    sp.done = false;
+    if (out_of_time()) return;
+    sp.slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
+    PhaseProfiler& prof = workers_[sp.slot];
+    if (s_.trace) prof.set_tracing(trace_this_iteration(index));
+    kernels::Rng rng(s_.seed, index);
+    Ctx c{prof, rng, sp.scratch};
+    sp.x_rand = sample(c);
+    sp.rng = rng;
+    {
+      auto scope = prof.scope(Phase::Nearest, 1);
+      sp.nearest = index_t().nearest(sp.x_rand.data());
+    }
+    if (prof.enabled()) sp.mark = prof.profile;
+    sp.has_ce = false;
+    sp.steer_known = false;
+    sp.n_points = 0;
+    sp.pieces.clear();
+    if (s_.max_vertices > 0 && frozen_size_ >= s_.max_vertices) {
+      sp.done = true;
+      return;
+    }
+    const State& from = tree_.pos[sp.nearest];
+    bool long_ok = false;
+    if (carrt() && distance(from, sp.x_rand) > s_.ce_threshold) {
+      sp.has_ce = true;
+      sp.ce = ce_extend(c, from, sp.x_rand);
+      if (sp.ce.ok) {
+        {
+          auto scope = prof.scope(Phase::Fragment);
+          sp.pieces = fragment(sp.ce.path);
+          prof.add_items(Phase::Fragment, sp.pieces.size());
+        }
+        double prev_cost = 0;
+        for (std::size_t k = 0; k < sp.pieces.size() && !out_of_time(); ++k) {
+          PointMemo& m = next_memo(sp);
+          m.x = sp.pieces[k];
+          m.from_prev = k > 0;
+          m.from = k == 0 ? sp.nearest : kNoVertex;
+          if (k > 0) m.from_pos = sp.pieces[k - 1];
+          if (!memo_point(c, m, prev_cost, k == 0)) break;
+          prev_cost = m.cost;
+          long_ok |= k == 0;
+        }
+      }
+    }
+    if (!long_ok) {  // the standard extension (or the fall-back)
+      const double d = distance(from, sp.x_rand);
+      if (d > 0) {
+        const State x_new = steer(from, sp.x_rand, d);
+        sp.steer_known = true;
+        sp.steer_valid = collision_free(c, from, x_new);
+        if (sp.steer_valid) {
+          PointMemo& m = next_memo(sp);
+          m.x = x_new;
+          m.from_prev = false;
+          m.from = sp.nearest;
+          memo_point(c, m, 0.0, true);
+        }
+      }
+    }
+    if (prof.enabled()) sp.spent = profile_minus(prof.profile, sp.mark);
+    sp.done = true;
+  }
+
+  static PointMemo& next_memo(Speculation& sp) {
+    if (sp.points.size() <= sp.n_points) sp.points.resize(sp.n_points + 1);
+    return sp.points[sp.n_points++];
+  }
+
+  static Profile profile_minus(const Profile& a, const Profile& b) {
+    Profile d = a;
+    for (std::size_t i = 0; i < d.phases.size(); ++i) {
+      d.phases[i].time_s -= b.phases[i].time_s;
+      d.phases[i].calls -= b.phases[i].calls;
+      d.phases[i].items -= b.phases[i].items;
+    }
+    return d;
+  }
+
+  /// The speculation's work after Nearest was wasted (its nearest vertex changed
+  /// or the vertex cap was reached): take it out of the phase totals.
+  void discard(const Speculation& sp) {
+    ++stats_replayed_;
+    if (!workers_[sp.slot].enabled()) return;
+    Profile& w = workers_[sp.slot].profile;
+    for (std::size_t i = 0; i < w.phases.size(); ++i) {
+      w.phases[i].time_s -= sp.spent.phases[i].time_s;
+      w.phases[i].calls -= sp.spent.phases[i].calls;
+      w.phases[i].items -= sp.spent.phases[i].items;
+    }
+    w.discarded_s += sp.spent.total_time_s();
+  }
+
+  /// Choose_Parent for m.x in the frozen trees, and the edge costs and checks
+  /// that rewiring would need if nothing changed before the commit.
+  /// `from_cost` is the tentative cost of the previous point (from_prev).
+  bool memo_point(Ctx& c, PointMemo& m, double from_cost, bool into_t) {
+    const State& fp = m.from_prev ? m.from_pos : tree_.pos[m.from];
+    if (distance(fp, m.x) == 0.0) return m.ok = false;
+    auto& cand = c.s.cand;
+    cand.clear();
+    std::size_t chosen;
+    {
+      auto scope = c.prof.scope(Phase::ChooseParent);
+      cand.push_back({m.from, &fp, m.from_prev ? from_cost : tree_.cost[m.from], kUnknown, 0, kUnknown, -1});
+      if (kind_ != PlannerKind::Rrt) {
+        auto near_scope = c.prof.scope(Phase::Near);
+        index_te_.radius(m.x.data(), r_spec_, c.s.near, c.s.kd);
+        c.prof.add_items(Phase::Near, c.s.near.size());
+        for (const auto u : c.s.near)
+          if (m.from_prev || u != m.from) cand.push_back({u, &tree_.pos[u], tree_.cost[u], kUnknown, 0, kUnknown, -1});
+      }
+      chosen = choose_parent(c, m.x);
+    }
+    m.ok = chosen < cand.size();
+    if (m.ok) {
+      m.cost = cand[chosen].total;
+      if (kind_ != PlannerKind::Rrt) {
+        auto scope = c.prof.continue_scope(into_t || !carrt() ? Phase::RewireT : Phase::RewireTe);
+        prepare_rewire(c, chosen, m.cost, m.x);
+      }
+    }
+    m.cand = cand;
+    m.order = c.s.order;
+    return m.ok;
+  }
+
+  /// The checks (and, for direction-dependent costs, the edges) of the rewires
+  /// that would happen in the frozen trees with x_new at cost c_new.
+  void prepare_rewire(Ctx& c, std::size_t chosen, double c_new, const State& x_new) {
+    for (std::size_t i = 0; i < c.s.cand.size(); ++i) {
+      Candidate& cd = c.s.cand[i];
+      if (i == chosen || cd.v == kNoVertex) continue;
+      double e = cd.edge;
+      if constexpr (!Problem::Objective::kSymmetric) {
+        if (!(c_new + heuristic(x_new, *cd.p) < cd.cost)) continue;
+        auto scope = c.prof.scope(Phase::EdgeCost, 1);
+        cd.rev = edge_cost(x_new, *cd.p);
+        e = cd.rev;
+      }
+      if (!(c_new + e < cd.cost)) continue;
+      if (cd.valid < 0) cd.valid = collision_free(c, x_new, *cd.p) ? 1 : 0;
+    }
+  }
+
+  const PointMemo* find_memo(const Speculation* sp, std::uint32_t from, const State& x) const {
+    if (!sp) return nullptr;
+    for (std::size_t i = 0; i < sp->n_points; ++i) {
+      const PointMemo& m = sp->points[i];
+      if (m.x != x) continue;
+      if (!m.from_prev && m.from == from) return &m;
+      if (m.from_prev && from >= frozen_size_ && tree_.pos[from] == m.from_pos) return &m;
+    }
+    return nullptr;
+  }
 
   // ---- Sample ---------------------------------------------------------------
-  State sample() {
-    auto scope = prof_.scope(Phase::Sample, 1);
+  State sample(Ctx& c) {
+    auto scope = c.prof.scope(Phase::Sample, 1);
+    kernels::Rng& rng = c.rng;
     State x{};
-    if (s_.goal_bias > 0 && rng_.uniform() < s_.goal_bias) {
+    if (s_.goal_bias > 0 && rng.uniform() < s_.goal_bias) {
       for (int attempt = 0; attempt < 100; ++attempt) {
         double n2 = 0;
         for (int k = 0; k < D; ++k) {
-          x[k] = rng_.normal();
+          x[k] = rng.normal();
           n2 += x[k] * x[k];
         }
-        const double r = problem_.goal_radius * std::pow(rng_.uniform(), 1.0 / D) / std::sqrt(n2);
+        const double r = problem_.goal_radius * std::pow(rng.uniform(), 1.0 / D) / std::sqrt(n2);
         for (int k = 0; k < D; ++k) x[k] = problem_.goal_center[k] + r * x[k];
         if (problem_.valid(x)) return x;
       }
     }
     for (int attempt = 0; attempt < 100; ++attempt) {
-      for (int k = 0; k < D; ++k) x[k] = rng_.uniform(problem_.lo[k], problem_.hi[k]);
+      for (int k = 0; k < D; ++k) x[k] = rng.uniform(problem_.lo[k], problem_.hi[k]);
       if (problem_.valid(x)) break;
     }
     return x;
   }
 
   // ---- One iteration of Algorithm 2 -----------------------------------------
-  void iterate() {
-    const State x_rand = sample();
+  /// Iteration `index` on the live trees. With a speculation sp of the same
+  /// sample, its results are reused where they are still exact: the sample and
+  /// its stream always; Nearest is the frozen answer unless a vertex that joined
+  /// T in this round is closer (then everything after Nearest is recomputed).
+  void iterate(std::uint64_t index, Speculation* sp) {
+    kernels::Rng rng = sp ? sp->rng : kernels::Rng(s_.seed, index);
+    Ctx c{prof_, rng, scratch_};
+    State x_rand;
     std::uint32_t nearest;
-    {
+    if (sp) {
+      x_rand = sp->x_rand;
+      nearest = sp->nearest;
+      double best = distance2(x_rand, tree_.pos[nearest]);
+      for (const auto u : t_added_) {
+        const double d2 = distance2(x_rand, tree_.pos[u]);
+        if (d2 < best) {
+          best = d2;
+          nearest = u;
+        }
+      }
+      if (nearest != sp->nearest || at_cap()) {
+        discard(*sp);
+        sp = nullptr;
+      }
+    } else {
+      x_rand = sample(c);
       auto scope = prof_.scope(Phase::Nearest, 1);
       nearest = index_t().nearest(x_rand.data());
     }
-    if (carrt() && distance(tree_.pos[nearest], x_rand) > s_.ce_threshold) {
-      if (extend_long(nearest, x_rand)) return;
+    if (at_cap()) {
+      refine(c, x_rand);
+      return;
     }
-    extend_standard(nearest, x_rand);
+    if (carrt() && distance(tree_.pos[nearest], x_rand) > s_.ce_threshold) {
+      if (extend_long(c, sp, nearest, x_rand)) return;
+    }
+    extend_standard(c, sp, nearest, x_rand);
   }
 
-  void extend_standard(std::uint32_t nearest, const State& x_rand) {
-    const State& from = tree_.pos[nearest];
-    const double d = distance(from, x_rand);
-    if (d == 0.0) return;
+  State steer(const State& from, const State& x_rand, double d) const {
     State x_new = x_rand;
     if (d > s_.range)
       for (int k = 0; k < D; ++k) x_new[k] = from[k] + (x_rand[k] - from[k]) * (s_.range / d);
+    return x_new;
+  }
+
+  void extend_standard(Ctx& c, const Speculation* sp, std::uint32_t nearest, const State& x_rand) {
+    const State& from = tree_.pos[nearest];
+    const double d = distance(from, x_rand);
+    if (d == 0.0) return;
+    const State x_new = steer(from, x_rand, d);
     ++stats_.standard_extensions;
-    if (collision_free(from, x_new)) connect(nearest, x_new, true);
+    const bool free = sp && sp->steer_known ? sp->steer_valid : collision_free(c, from, x_new);
+    if (free) connect(c, sp, nearest, x_new, true);
   }
 
   /// Lines 7-13 of Algorithm 2. False when CE found no feasible path (the
   /// caller then falls back to a standard extension).
-  bool extend_long(std::uint32_t nearest, const State& x_rand) {
+  bool extend_long(Ctx& c, const Speculation* sp, std::uint32_t nearest, const State& x_rand) {
     ++stats_.ce_extensions;
-    const CeOutcome ce = ce_extend(tree_.pos[nearest], x_rand);
+    CeOutcome computed;
+    std::vector<State> cut;
+    const bool cached = sp && sp->has_ce;  // speculated from this same nearest vertex
+    if (!cached) computed = ce_extend(c, tree_.pos[nearest], x_rand);
+    const CeOutcome& ce = cached ? sp->ce : computed;
     if (!ce.ok) return false;
-    std::vector<State> pieces;
-    {
-      auto scope = prof_.scope(Phase::Fragment);
-      pieces = fragment(ce.path);
-      prof_.add_items(Phase::Fragment, pieces.size());
+    if (!cached) {
+      auto scope = c.prof.scope(Phase::Fragment);
+      cut = fragment(ce.path);
+      c.prof.add_items(Phase::Fragment, cut.size());
     }
+    const std::vector<State>& pieces = cached ? sp->pieces : cut;
     if (pieces.empty()) return false;
-    std::uint32_t prev = connect(nearest, pieces[0], true);  // Plan_DoubleTrees
+    std::uint32_t prev = connect(c, sp, nearest, pieces[0], true);  // Plan_DoubleTrees
     if (prev == kNoVertex) return false;
     ++stats_.long_extensions;
     for (std::size_t i = 1; i < pieces.size() && !out_of_time(); ++i) {
-      const std::uint32_t v = connect(prev, pieces[i], false);  // Plan_SingleTree
+      const std::uint32_t v = connect(c, sp, prev, pieces[i], false);  // Plan_SingleTree
       if (v == kNoVertex) break;
       prev = v;
     }
@@ -293,142 +623,249 @@ class Planner {
   // ---- Plan_DoubleTrees (into_t) / Plan_SingleTree (!into_t) -----------------
   /// Inserts x_new under the cheapest collision-free parent among x_nearest and
   /// Near(T_e, x_new), then rewires. Returns the new vertex or kNoVertex.
-  std::uint32_t connect(std::uint32_t nearest, const State& x_new, bool into_t) {
-    if (distance(tree_.pos[nearest], x_new) == 0.0) return kNoVertex;
+  std::uint32_t connect(Ctx& c, const Speculation* sp, std::uint32_t nearest, const State& x_new, bool into_t) {
+    if (distance(tree_.pos[nearest], x_new) == 0.0 || at_cap()) return kNoVertex;
+    const PointMemo* memo = find_memo(sp, nearest, x_new);
     std::size_t chosen;
     {
-      auto scope = prof_.scope(Phase::ChooseParent);
-      chosen = choose_parent(nearest, x_new);
+      // A memo completes a Choose_Parent call counted by its speculation.
+      auto scope = memo ? c.prof.continue_scope(Phase::ChooseParent) : c.prof.scope(Phase::ChooseParent);
+      gather_candidates(c, nearest, x_new, memo);
+      chosen = choose_parent(c, x_new);
     }
-    if (chosen == cand_.size()) return kNoVertex;
-    const Candidate parent = cand_[chosen];
-    if (into_t && carrt() && !tree_.in_t[parent.v]) update_tree(parent.v);  // Algorithm 6
+    if (chosen == c.s.cand.size()) return kNoVertex;
+    const Candidate parent = c.s.cand[chosen];
+    if (into_t && carrt() && !tree_.in_t[parent.v]) update_tree(c, parent.v);  // Algorithm 6
     const std::uint32_t v = add_vertex(x_new, parent.v, parent.edge, into_t || !carrt());
     if (kind_ != PlannerKind::Rrt) {
-      auto scope = prof_.scope(into_t || !carrt() ? Phase::RewireT : Phase::RewireTe);
-      rewire(v, chosen, into_t);
+      auto scope = c.prof.scope(into_t || !carrt() ? Phase::RewireT : Phase::RewireTe);
+      rewire(c, v, chosen, into_t);
     }
     return v;
   }
 
-  /// Choose_Parent (Algorithm 5): the index in cand_ of the cheapest
-  /// collision-free parent of x_new among x_nearest and Near(T_e, x_new), or
-  /// cand_.size() if there is none. cand_ keeps every candidate for rewiring.
-  std::size_t choose_parent(std::uint32_t nearest, const State& x_new) {
-    cand_.clear();
-    from_.clear();
-    from_.push_back(nearest);
-    if (kind_ != PlannerKind::Rrt) {
-      auto scope = prof_.scope(Phase::Near);
-      index_te_.radius(x_new.data(), near_radius(), near_);
-      prof_.add_items(Phase::Near, near_.size());
-      for (const auto u : near_)
-        if (u != nearest) from_.push_back(u);
+  /// The candidate parents of x_new: x_nearest, then Near(T_e, x_new) \ {x_nearest}
+  /// in (distance, id) order, radius near_radius(). From a memo: its frozen
+  /// near vertices still inside the (smaller) radius, with their edge costs and
+  /// checks, merged with the vertices added in this round inside the radius
+  /// (a scan), which is exactly Near over all vertices.
+  void gather_candidates(Ctx& c, std::uint32_t nearest, const State& x_new, const PointMemo* memo) {
+    auto& cand = c.s.cand;
+    cand.clear();
+    if (!memo) {
+      cand.push_back({nearest, &tree_.pos[nearest], tree_.cost[nearest], kUnknown, 0, kUnknown, -1});
+      if (kind_ == PlannerKind::Rrt) return;
+      auto scope = c.prof.scope(Phase::Near);
+      index_te_.radius(x_new.data(), near_radius(), c.s.near, c.s.kd);
+      c.prof.add_items(Phase::Near, c.s.near.size());
+      for (const auto u : c.s.near)
+        if (u != nearest) cand.push_back({u, &tree_.pos[u], tree_.cost[u], kUnknown, 0, kUnknown, -1});
+      return;
     }
+    Candidate first = memo->cand[0];
+    first.v = nearest;
+    first.p = &tree_.pos[nearest];
+    first.cost = tree_.cost[nearest];
+    bool same_costs = first.cost == memo->cand[0].cost;
+    cand.push_back(first);
+    auto& kept = c.s.kept;
+    kept.assign(memo->cand.size(), kNoIndex);
+    kept[0] = 0;
+    if (kind_ != PlannerKind::Rrt) {
+      auto scope = c.prof.continue_scope(Phase::Near);
+      const double r = near_radius();
+      const double r2 = r * r;
+      auto& fresh = c.s.fresh;
+      fresh.clear();
+      for (std::uint32_t u = frozen_size_; u < tree_.size(); ++u) {
+        if (u == nearest) continue;
+        const double d2 = distance2(x_new, tree_.pos[u]);
+        if (d2 < r2) fresh.emplace_back(d2, u);
+      }
+      std::sort(fresh.begin(), fresh.end());
+      c.prof.add_items(Phase::Near, fresh.size());
+      std::size_t f = 0;
+      auto push_fresh = [&] {
+        const auto u = fresh[f++].second;
+        cand.push_back({u, &tree_.pos[u], tree_.cost[u], kUnknown, 0, kUnknown, -1});
+      };
+      for (std::size_t i = 1; i < memo->cand.size(); ++i) {
+        Candidate cd = memo->cand[i];
+        const double d2 = distance2(x_new, tree_.pos[cd.v]);
+        if (!(d2 < r2)) continue;
+        // Equal distances: frozen ids are smaller than this round's.
+        while (f < fresh.size() && fresh[f].first < d2) push_fresh();
+        cd.p = &tree_.pos[cd.v];
+        cd.cost = tree_.cost[cd.v];
+        same_costs &= cd.cost == memo->cand[i].cost;
+        kept[i] = cand.size();
+        cand.push_back(cd);
+      }
+      while (f < fresh.size()) push_fresh();
+      if (!fresh.empty()) return;
+    }
+    // Same candidates (or a subset) at the same costs: the speculation's order,
+    // restricted to the kept ones, is the sorted order.
+    if (!same_costs) return;
+    c.s.order.clear();
+    for (const auto i : memo->order)
+      if (kept[i] != kNoIndex) c.s.order.push_back(kept[i]);
+    c.s.order_ready = true;
+  }
+
+  /// Choose_Parent (Algorithm 5) over c.s.cand: the index of the cheapest
+  /// collision-free candidate, or c.s.cand.size() if there is none. Known edge
+  /// costs and checks are reused. c.s.cand keeps every candidate for rewiring.
+  std::size_t choose_parent(Ctx& c, const State& x_new) {
     if constexpr (Problem::Objective::kSymmetric) {
-      return choose_parent_all_edges(x_new);
+      return choose_parent_all_edges(c, x_new);
     } else {
-      return choose_parent_bounded(x_new);
+      return choose_parent_bounded(c, x_new);
     }
   }
 
   /// All edge costs in one call (the objective batches them), then collision
   /// checks lazily in increasing cost-to-come order: the first free one is the
   /// cheapest free one. Rewiring reuses these edge costs (the cost is symmetric).
-  std::size_t choose_parent_all_edges(const State& x_new) {
-    edges_.resize(from_.size());
-    {
-      auto edge_scope = prof_.scope(Phase::EdgeCost, from_.size());
+  std::size_t choose_parent_all_edges(Ctx& c, const State& x_new) {
+    auto& cand = c.s.cand;
+    auto& unknown = c.s.unknown;
+    unknown.clear();
+    for (std::size_t i = 0; i < cand.size(); ++i)
+      if (std::isnan(cand[i].edge)) unknown.push_back(i);
+    if (!unknown.empty()) {
+      auto edge_scope = c.prof.scope(Phase::EdgeCost, unknown.size());
+      auto& edges = c.s.edges;
+      edges.resize(unknown.size());
       if constexpr (requires { problem_.objective.motion_costs_to(nullptr, std::size_t{}, x_new, nullptr); }) {
-        from_pos_.resize(from_.size());
-        for (std::size_t i = 0; i < from_.size(); ++i) from_pos_[i] = &tree_.pos[from_[i]];
-        problem_.objective.motion_costs_to(from_pos_.data(), from_.size(), x_new, edges_.data());
+        auto& from_pos = c.s.from_pos;
+        from_pos.resize(unknown.size());
+        for (std::size_t k = 0; k < unknown.size(); ++k) from_pos[k] = cand[unknown[k]].p;
+        problem_.objective.motion_costs_to(from_pos.data(), unknown.size(), x_new, edges.data());
       } else {
-        for (std::size_t i = 0; i < from_.size(); ++i) edges_[i] = edge_cost(tree_.pos[from_[i]], x_new);
+        for (std::size_t k = 0; k < unknown.size(); ++k) edges[k] = edge_cost(*cand[unknown[k]].p, x_new);
       }
+      for (std::size_t k = 0; k < unknown.size(); ++k) cand[unknown[k]].edge = edges[k];
     }
-    for (std::size_t i = 0; i < from_.size(); ++i)
-      cand_.push_back({from_[i], edges_[i], tree_.cost[from_[i]] + edges_[i], -1});
-    sort_candidates();
-    for (const std::size_t i : order_) {
-      Candidate& c = cand_[i];
-      c.valid = collision_free(tree_.pos[c.v], x_new) ? 1 : 0;
-      if (c.valid) return i;
+    for (auto& cd : cand) cd.total = cd.cost + cd.edge;
+    sort_candidates(c.s);
+    for (const std::size_t i : c.s.order) {
+      Candidate& cd = cand[i];
+      if (cd.valid < 0) cd.valid = collision_free(c, *cd.p, x_new) ? 1 : 0;
+      if (cd.valid) return i;
     }
-    return cand_.size();
+    return cand.size();
   }
 
   /// For a direction-dependent cost (mechanical work): candidates in increasing
   /// order of Cost(u) + heuristic(u, x_new), a lower bound of their cost-to-come
   /// through u; the exact edge is integrated only while that bound can still beat
   /// the best free candidate found, so the result equals the exhaustive minimum.
-  std::size_t choose_parent_bounded(const State& x_new) {
-    for (const auto u : from_)
-      cand_.push_back({u, kInf, tree_.cost[u] + problem_.objective.heuristic(tree_.pos[u], x_new).value, -1});
-    sort_candidates();
-    std::size_t best = cand_.size();
+  std::size_t choose_parent_bounded(Ctx& c, const State& x_new) {
+    auto& cand = c.s.cand;
+    for (auto& cd : cand) cd.total = cd.cost + heuristic(*cd.p, x_new);
+    sort_candidates(c.s);
+    std::size_t best = cand.size();
     double best_total = kInf;
-    for (const std::size_t i : order_) {
-      Candidate& c = cand_[i];
-      if (!(c.total < best_total)) break;
-      {
-        auto edge_scope = prof_.scope(Phase::EdgeCost, 1);
-        c.edge = edge_cost(tree_.pos[c.v], x_new);
+    for (const std::size_t i : c.s.order) {
+      Candidate& cd = cand[i];
+      if (!(cd.total < best_total)) break;
+      if (std::isnan(cd.edge)) {
+        auto edge_scope = c.prof.scope(Phase::EdgeCost, 1);
+        cd.edge = edge_cost(*cd.p, x_new);
       }
-      const double total = tree_.cost[c.v] + c.edge;
+      const double total = cd.cost + cd.edge;
       if (!(total < best_total)) continue;
-      c.valid = collision_free(tree_.pos[c.v], x_new) ? 1 : 0;
-      if (c.valid) {
+      if (cd.valid < 0) cd.valid = collision_free(c, *cd.p, x_new) ? 1 : 0;
+      if (cd.valid) {
         best = i;
         best_total = total;
       }
     }
-    if (best < cand_.size()) cand_[best].total = best_total;
+    if (best < cand.size()) cand[best].total = best_total;
     return best;
   }
 
-  void sort_candidates() {
-    order_.resize(cand_.size());
-    for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
-    std::stable_sort(order_.begin(), order_.end(),
-                     [&](std::size_t a, std::size_t b) { return cand_[a].total < cand_[b].total; });
+  /// Candidate order by total, ties by position (what a stable sort gives),
+  /// without the stable sort's heap buffer. Skipped when gather_candidates
+  /// already derived the order from the speculation's.
+  static void sort_candidates(Scratch& s) {
+    if (s.order_ready) {
+      s.order_ready = false;
+      return;
+    }
+    s.order.resize(s.cand.size());
+    for (std::size_t i = 0; i < s.order.size(); ++i) s.order[i] = i;
+    std::sort(s.order.begin(), s.order.end(), [&](std::size_t a, std::size_t b) {
+      return s.cand[a].total < s.cand[b].total || (s.cand[a].total == s.cand[b].total && a < b);
+    });
   }
 
   /// Lines 10-23 of Algorithm 3 (into_t) or 5-10 of Algorithm 4.
-  void rewire(std::uint32_t v, std::size_t chosen, bool into_t) {
+  void rewire(Ctx& c, std::uint32_t v, std::size_t chosen, bool into_t) {
     const State x_new = tree_.pos[v];
-    for (std::size_t i = 0; i < cand_.size(); ++i) {
+    for (std::size_t i = 0; i < c.s.cand.size(); ++i) {
       if (i == chosen) continue;
-      Candidate& c = cand_[i];
-      double e = c.edge;
+      Candidate& cd = c.s.cand[i];
+      double e = cd.edge;
       if constexpr (!Problem::Objective::kSymmetric) {
         // The heuristic is a lower bound of the edge cost: most near vertices are
         // not dearer than x_new by even that much, and need no exact integration.
-        if (!(tree_.cost[v] + problem_.objective.heuristic(x_new, tree_.pos[c.v]).value < tree_.cost[c.v])) continue;
-        auto scope = prof_.scope(Phase::EdgeCost, 1);
-        e = edge_cost(x_new, tree_.pos[c.v]);
+        if (!(tree_.cost[v] + heuristic(x_new, tree_.pos[cd.v]) < tree_.cost[cd.v])) continue;
+        if (std::isnan(cd.rev)) {
+          auto scope = c.prof.scope(Phase::EdgeCost, 1);
+          cd.rev = edge_cost(x_new, tree_.pos[cd.v]);
+        }
+        e = cd.rev;
       }
-      if (!(tree_.cost[v] + e < tree_.cost[c.v])) continue;
-      if (c.valid < 0) c.valid = collision_free(x_new, tree_.pos[c.v]) ? 1 : 0;
-      if (!c.valid) continue;
+      if (!(tree_.cost[v] + e < tree_.cost[cd.v])) continue;
+      if (cd.valid < 0) cd.valid = collision_free(c, x_new, tree_.pos[cd.v]) ? 1 : 0;
+      if (!cd.valid) continue;
       if (carrt()) {
-        if (into_t && !tree_.in_t[c.v]) {
-          mark_in_t(c.v);  // lines 12-14: x_near joins T under x_new
-        } else if (!into_t && tree_.in_t[c.v] && !tree_.in_t[v]) {
+        if (into_t && !tree_.in_t[cd.v]) {
+          mark_in_t(cd.v);  // lines 12-14: x_near joins T under x_new
+        } else if (!into_t && tree_.in_t[cd.v] && !tree_.in_t[v]) {
           // A vertex of T may only hang below a vertex of T (E is a subset of E_e):
           // pull x_new and its T_e ancestors into T first, as Update_Tree does.
-          update_tree(v);
+          update_tree(c, v);
         }
       }
-      tree_.reparent(c.v, v, e, [&](std::uint32_t u) { note_cost(u); });
+      tree_.reparent(cd.v, v, e, [&](std::uint32_t u) { note_cost(u); });
     }
   }
 
+  /// With |V_e| at max_vertices: no new vertex; the vertex nearest to x_rand
+  /// moves under its cheapest collision-free near vertex if that strictly
+  /// lowers its cost (a strict improvement cannot make a cycle: a descendant
+  /// costs at least as much). A vertex of T moving below one outside T pulls
+  /// that one and its ancestors into T first.
+  void refine(Ctx& c, const State& x_rand) {
+    auto scope = c.prof.scope(Phase::RewireTe);
+    const std::uint32_t v = index_te_.nearest(x_rand.data());
+    if (v == 0 || kind_ == PlannerKind::Rrt) return;
+    ++stats_rewire_only_;
+    index_te_.radius(tree_.pos[v].data(), near_radius(), c.s.near, c.s.kd);
+    std::uint32_t best = kNoVertex;
+    double best_total = tree_.cost[v], best_edge = 0;
+    for (const auto u : c.s.near) {
+      if (u == v || u == tree_.parent[v]) continue;
+      if (!(tree_.cost[u] + heuristic(tree_.pos[u], tree_.pos[v]) < best_total)) continue;
+      const double e = edge_cost(tree_.pos[u], tree_.pos[v]);
+      if (!(tree_.cost[u] + e < best_total) || !collision_free(c, tree_.pos[u], tree_.pos[v])) continue;
+      best = u;
+      best_total = tree_.cost[u] + e;
+      best_edge = e;
+    }
+    if (best == kNoVertex) return;
+    if (carrt() && tree_.in_t[v] && !tree_.in_t[best]) update_tree(c, best);
+    tree_.reparent(v, best, best_edge, [&](std::uint32_t u) { note_cost(u); });
+  }
+
   /// Update_Tree (Algorithm 6): adds v and its T_e ancestors to T.
-  void update_tree(std::uint32_t v) {
-    auto scope = prof_.scope(Phase::UpdateTree);
+  void update_tree(Ctx& c, std::uint32_t v) {
+    auto scope = c.prof.scope(Phase::UpdateTree);
     while (v != kNoVertex && !tree_.in_t[v]) {
-      prof_.add_items(Phase::UpdateTree, 1);
+      c.prof.add_items(Phase::UpdateTree, 1);
       mark_in_t(v);
       v = tree_.parent[v];
     }
@@ -436,20 +873,23 @@ class Planner {
 
   void mark_in_t(std::uint32_t v) {
     tree_.in_t[v] = 1;
-    index_t_.insert(v);
+    index_t_.insert(v, merges_allowed());
+    t_added_.push_back(v);
     ++vertices_t_;
   }
 
-  bool collision_free(const State& a, const State& b) {
-    auto scope = prof_.scope(Phase::CollisionCheck, 1);
+  bool collision_free(Ctx& c, const State& a, const State& b) const {
+    auto scope = c.prof.scope(Phase::CollisionCheck, 1);
     return problem_.segment_valid(a, b);
   }
 
   std::uint32_t add_vertex(const State& x, std::uint32_t parent, double edge, bool in_t) {
+    const bool merge = merges_allowed();
     const std::uint32_t v = tree_.add(x, parent, edge, in_t, problem_.in_goal(x));
-    index_te_.insert(v);
+    index_te_.insert(v, merge);
     if (in_t) {
-      if (carrt()) index_t_.insert(v);
+      if (carrt()) index_t_.insert(v, merge);
+      t_added_.push_back(v);
       ++vertices_t_;
     }
     note_cost(v);
@@ -460,12 +900,35 @@ class Planner {
     if (!tree_.in_goal[v] || !(tree_.cost[v] < best_cost_)) return;
     best_cost_ = tree_.cost[v];
     best_goal_ = v;
-    trace_.push_back({elapsed(), stats_.iterations + 1, best_cost_});
+    best_dirty_ = true;
+  }
+
+  /// After each iteration that improved the best goal cost: one immutable
+  /// snapshot {cost, path} for readers and one trace entry, built from the
+  /// parent chain while no one writes the tree.
+  void publish_best() {
+    if (!best_dirty_) return;
+    best_dirty_ = false;
+    BestSolution b;
+    b.cost = best_cost_;
+    b.t = elapsed();
+    b.iterations = stats_.iterations + 1;
+    for (auto v = best_goal_; v != kNoVertex; v = tree_.parent[v]) b.path.emplace_back(tree_.pos[v].begin(), tree_.pos[v].end());
+    std::reverse(b.path.begin(), b.path.end());
+    trace_.push_back({b.t, b.iterations, b.cost});
+    board_.publish(std::move(b));
+  }
+
+  CeOutcome ce_extend(Ctx& c, const State& from, const State& to) {
+    if constexpr (kHasUnicycle) {
+      if (kind_ == PlannerKind::CarrtM) return ce_motion(c, from, to);
+    }
+    return ce_waypoints(c, from, to);
   }
 
   // ---- CE_Extend with waypoint primitives (CARRT*(W)) ------------------------
-  CeOutcome ce_waypoints(const State& from, const State& to) {
-    auto scope = prof_.scope(Phase::CeExtend);
+  CeOutcome ce_waypoints(Ctx& c, const State& from, const State& to) {
+    auto scope = c.prof.scope(Phase::CeExtend);
     const std::size_t m = s_.ce_primitives, k = D, P = m * k, N = s_.ce_samples;
     const double dist = distance(from, to);
     kernels::GaussianPrimitives g;
@@ -487,26 +950,26 @@ class Planner {
     CeOutcome out;
     for (unsigned it = 0; it < s_.ce_iterations && !out_of_time(); ++it) {
       {
-        auto sampling = prof_.scope(Phase::CeSample, N);
+        auto sampling = c.prof.scope(Phase::CeSample, N);
         const auto chol = kernels::cholesky_factors(g);
         for (std::size_t i = 0; i < N; ++i) {
           double* w = &buf[i * P];
-          kernels::sample_gaussians(g, chol, rng_, w);
+          kernels::sample_gaussians(g, chol, c.rng, w);
           for (std::size_t j = 0; j < m; ++j)
             for (std::size_t a = 0; a < k; ++a)
               w[j * k + a] = std::clamp(w[j * k + a], problem_.lo[a], problem_.hi[a]);
         }
       }
       {
-        auto evaluation = prof_.scope(Phase::CeEvaluate, N * (m + 1));
+        auto evaluation = c.prof.scope(Phase::CeEvaluate, N * (m + 1));
         evaluate_blocks(N, [&](std::size_t begin, std::size_t count) { rank(&buf[begin * P], count, &costs[begin]); });
       }
       std::vector<std::size_t> elite;
       {
-        auto selection = prof_.scope(Phase::CeSelect, N);
+        auto selection = c.prof.scope(Phase::CeSelect, N);
         elite = kernels::select_smallest(costs, elite_count());
       }
-      refit(elite, elite.empty() ? kInf : costs[elite.back()], buf, P, best, best_cost, g);
+      refit(c, elite, elite.empty() ? kInf : costs[elite.back()], buf, P, best, best_cost, g);
       if (!elite.empty() && costs[elite[0]] < best_cost) {
         best_cost = costs[elite[0]];
         std::copy(&buf[elite[0] * P], &buf[elite[0] * P] + P, best.begin());
@@ -575,7 +1038,7 @@ class Planner {
 
   /// Eqs. (3)/(4): refit the Gaussians on the elites, with the best sample so
   /// far taking the place of the worst elite when it is cheaper.
-  void refit(const std::vector<std::size_t>& elite, double worst_elite_cost,
+  void refit(Ctx& c, const std::vector<std::size_t>& elite, double worst_elite_cost,
              const std::vector<double>& buf, std::size_t P, const std::vector<double>& best, double best_cost,
              kernels::GaussianPrimitives& g) {
     std::vector<const double*> ptrs;
@@ -585,32 +1048,43 @@ class Planner {
       else if (best_cost < worst_elite_cost) ptrs.back() = best.data();
     }
     if (ptrs.size() < 2) return;  // too few feasible samples: keep the distribution
-    auto scope = prof_.scope(Phase::CeUpdate, ptrs.size());
+    auto scope = c.prof.scope(Phase::CeUpdate, ptrs.size());
     kernels::refit_gaussians(ptrs, s_.ce_min_sigma * s_.ce_min_sigma, g);
   }
 
   /// Calls f(begin, count) for blocks of one SIMD batch of samples, in parallel
   /// on the planner's arena. Blocks are fixed by index, so results do not depend
-  /// on the number of threads.
+  /// on the number of threads. Isolated: a worker waiting here for the other
+  /// blocks runs only blocks of this call, never another speculation, so each
+  /// worker's profiler sees properly nested phases.
   template <class F>
   void evaluate_blocks(std::size_t n, F&& f) {
     constexpr std::size_t W = kernels::simd::kLanes;
     const std::size_t blocks = (n + W - 1) / W;
     arena_.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
-        const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
-        prof_.worker_event(slot, Phase::CeEvaluate, 'B');
-        for (std::size_t b = r.begin(); b != r.end(); ++b) f(b * W, std::min(W, n - b * W));
-        prof_.worker_event(slot, Phase::CeEvaluate, 'E');
+      tbb::this_task_arena::isolate([&] {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+          const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
+          block_event(slot, 'B');
+          for (std::size_t b = r.begin(); b != r.end(); ++b) f(b * W, std::min(W, n - b * W));
+          block_event(slot, 'E');
+        });
       });
     });
+  }
+  void block_event(std::size_t slot, char kind) {
+    if (!parallel_) {
+      prof_.worker_event(slot, Phase::CeEvaluate, kind);
+    } else if (slot < workers_.size()) {
+      workers_[slot].own_event(Phase::CeEvaluate, kind);
+    }
   }
 
   // ---- CE_Extend with unicycle motion primitives (CARRT*(M)) -----------------
   // Parameters of one sample: [heading offset at x_nearest, u_1, t_1, ..., u_m, t_m].
   // The tree stores positions only, so the initial heading is free and optimised too.
-  CeOutcome ce_motion(const State& from, const State& to) {
-    auto scope = prof_.scope(Phase::CeExtend);
+  CeOutcome ce_motion(Ctx& c, const State& from, const State& to) {
+    auto scope = c.prof.scope(Phase::CeExtend);
     CeOutcome out;
     if constexpr (kHasUnicycle) {
       const std::size_t m = s_.ce_primitives, P = 1 + 2 * m, N = s_.ce_samples;
@@ -630,7 +1104,7 @@ class Planner {
       const auto& obj = problem_.objective;
       auto roll = [&](const double* w, double* end_dist, std::vector<double>* pts) {
         double ex = from[0], ey = from[1];
-        const double c = kernels::rollout_unicycle(
+        const double rolled = kernels::rollout_unicycle(
             up, from[0], from[1], theta0 + w[0], w + 1, m,
             [&](double x0, double y0, double x1, double y1) {
               ex = x1;
@@ -639,7 +1113,7 @@ class Planner {
             },
             [&](double x, double y) { return problem_.valid(State{x, y}); }, pts);
         if (end_dist) *end_dist = std::hypot(ex - to[0], ey - to[1]);
-        return c;
+        return rolled;
       };
       // "Close to the goal region" (layer 1) means ending within arrive_tol of x_rand.
       const double arrive_tol = s_.range;
@@ -654,11 +1128,11 @@ class Planner {
       for (unsigned it = 0; it < s_.ce_iterations && !out_of_time(); ++it) {
         std::uint64_t steps = 0;  // rollout steps, for the profile
         {
-          auto sampling = prof_.scope(Phase::CeSample, N);
+          auto sampling = c.prof.scope(Phase::CeSample, N);
           const auto chol = kernels::cholesky_factors(g);
           for (std::size_t i = 0; i < N; ++i) {
             double* w = &buf[i * P];
-            kernels::sample_gaussians(g, chol, rng_, w);
+            kernels::sample_gaussians(g, chol, c.rng, w);
             w[0] = std::clamp(w[0], -std::numbers::pi, std::numbers::pi);
             for (std::size_t j = 0; j < m; ++j) {
               w[1 + 2 * j] = std::clamp(w[1 + 2 * j], -up.u_max, up.u_max);
@@ -668,7 +1142,7 @@ class Planner {
           }
         }
         {
-          auto evaluation = prof_.scope(Phase::CeEvaluate, steps);
+          auto evaluation = c.prof.scope(Phase::CeEvaluate, steps);
           evaluate_blocks(N, [&](std::size_t begin, std::size_t count) {
             constexpr std::size_t W = kernels::simd::kLanes;
             std::array<double, W> theta{}, ex{}, ey{};
@@ -685,7 +1159,7 @@ class Planner {
         }
         std::vector<std::size_t> elite;
         {
-          auto selection = prof_.scope(Phase::CeSelect, N);
+          auto selection = c.prof.scope(Phase::CeSelect, N);
           // Layer 1: at most eta_a N_t feasible samples, those ending within
           // arrive_tol of x_rand; while fewer than two arrive, the closest ones.
           std::vector<double> end_score(N);
@@ -703,7 +1177,7 @@ class Planner {
           for (const auto i : near_set) layer2[i] = costs[i];
           elite = kernels::select_smallest(layer2, elite_count());
         }
-        refit(elite, elite.empty() ? kInf : costs[elite.back()], buf, P, best, best_cost, g);
+        refit(c, elite, elite.empty() ? kInf : costs[elite.back()], buf, P, best, best_cost, g);
         for (const auto e : elite)
           if (ends[e] <= arrive_tol && costs[e] < best_cost) {
             best_cost = costs[e];
@@ -728,12 +1202,20 @@ class Planner {
     r.stats = stats_;
     r.stats.vertices_te = tree_.size();
     r.stats.vertices_t = vertices_t_;
+    r.stats.speculations_replayed = stats_replayed_;
+    r.stats.rewire_only_iterations = stats_rewire_only_;
     r.stats.time_s = elapsed();
     r.trace = trace_;
     r.checkpoints = checkpoints_;
-    r.profile = prof_.profile;
+    r.profile = merged_profile();
     r.profile_samples = samples_;
-    if (s_.trace) r.phase_trace = prof_.trace;
+    if (s_.trace) {
+      r.phase_trace = prof_.trace;
+      for (std::size_t k = 0; k < workers_.size() && k + 1 < r.phase_trace.tracks.size(); ++k) {
+        const auto& own = workers_[k].trace.tracks;
+        if (!own.empty()) r.phase_trace.tracks[k + 1].insert(r.phase_trace.tracks[k + 1].end(), own[0].begin(), own[0].end());
+      }
+    }
     if (best_goal_ != kNoVertex) {
       r.solved = true;
       r.cost = tree_.cost[best_goal_];
@@ -755,7 +1237,7 @@ class Planner {
   const Problem& problem_;
   PlannerKind kind_;
   PlannerSettings s_;
-  kernels::Rng rng_;
+  kernels::Rng rng_;  // ce_extend() for tests; solves draw from per-sample streams
   Tree tree_;
   spatial::KdIndex<D> index_te_;  // all of T_e (Near)
   spatial::KdIndex<D> index_t_;   // T only (Nearest); unused unless CARRT*
@@ -764,19 +1246,26 @@ class Planner {
   std::uint64_t vertices_t_ = 0;
   std::uint32_t best_goal_ = kNoVertex;
   double best_cost_ = kInf;
+  bool best_dirty_ = false;
   std::vector<TraceEntry> trace_;
   std::vector<Checkpoint> checkpoints_;
   std::size_t next_checkpoint_ = 0;
   SolveStats stats_;
+  std::uint64_t stats_replayed_ = 0, stats_rewire_only_ = 0;
   Clock::time_point t0_{}, deadline_{};
-  std::vector<Candidate> cand_;
-  std::vector<std::size_t> order_;
-  std::vector<std::uint32_t> near_;
-  std::vector<std::uint32_t> from_;
-  std::vector<const State*> from_pos_;
-  std::vector<double> edges_;
-  PhaseProfiler prof_;
+  std::atomic<bool> cancel_{false};
+  Scratch scratch_;  // the commit's (and the sequential solve's)
+  PhaseProfiler prof_;  // the solving thread: commits, or everything when sequential
+  std::vector<PhaseProfiler> workers_;  // parallel growth: one per arena slot
   std::vector<ProfileSample> samples_;
+  SnapshotBoard<BestSolution> board_;
+  // Parallel growth
+  bool parallel_ = false;
+  std::size_t round_ = 1;
+  std::vector<Speculation> specs_;
+  std::uint32_t frozen_size_ = 0;          // |V_e| when the round's speculation began
+  double r_spec_ = 0;                      // the Near radius the speculation used
+  std::vector<std::uint32_t> t_added_;     // vertices that joined T since then
 };
 
 }  // namespace carrt

@@ -58,6 +58,18 @@ struct Profile {
     for (const auto& p : phases) t += p.time_s;
     return t;
   }
+  /// Parallel growth: time of speculative work computed and then thrown away
+  /// (its sample's nearest vertex changed before its commit). Not in `phases`.
+  double discarded_s = 0.0;
+  /// Adds another worker's totals (parallel growth sums the workers' profiles).
+  void add(const Profile& o) {
+    for (std::size_t i = 0; i < phases.size(); ++i) {
+      phases[i].time_s += o.phases[i].time_s;
+      phases[i].calls += o.phases[i].calls;
+      phases[i].items += o.phases[i].items;
+    }
+    discarded_s += o.discarded_s;
+  }
 };
 
 /// A snapshot taken every `profile_every` iterations (cumulative counters).
@@ -89,8 +101,9 @@ struct PhaseTrace {
 
 /// Exclusive phase timing with an explicit stack: entering a nested phase stops
 /// the clock of the enclosing one, so one clock reading serves both. When
-/// disabled, every call returns at its first branch. Threading: the solving
-/// thread calls enter/leave; a worker writes only trace.tracks[its slot + 1].
+/// disabled, every call returns at its first branch. Threading: one thread calls
+/// enter/leave; a worker writes only trace.tracks[its slot + 1]. Parallel growth
+/// gives each worker thread a profiler of its own and sums them at the end.
 class PhaseProfiler {
  public:
   using Clock = std::chrono::steady_clock;
@@ -109,12 +122,12 @@ class PhaseProfiler {
     if (tracing_now_) ++trace.recorded_iterations;
   }
 
-  void enter(Phase p, std::uint64_t items) {
+  void enter(Phase p, std::uint64_t items, bool count_call = true) {
     if (!enabled()) return;
     const auto now = Clock::now();
     if (depth_ > 0) at(stack_[depth_ - 1]).time_s += seconds(now - mark_);
     stack_[depth_++] = p;
-    at(p).calls += 1;
+    at(p).calls += count_call ? 1 : 0;
     at(p).items += items;
     mark_ = now;
     if (tracing_now_) trace.tracks[0].push_back({p, 'B', micros(now)});
@@ -134,11 +147,17 @@ class PhaseProfiler {
   void worker_event(std::size_t slot, Phase p, char kind) {
     if (tracing_now_ && slot + 1 < trace.tracks.size()) trace.tracks[slot + 1].push_back({p, kind, micros(Clock::now())});
   }
+  /// A begin/end event on this profiler's own track 0 (parallel growth: one
+  /// profiler per worker thread, whose track 0 becomes that worker's track).
+  void own_event(Phase p, char kind) {
+    if (tracing_now_) trace.tracks[0].push_back({p, kind, micros(Clock::now())});
+  }
 
   class [[nodiscard]] Scope {
    public:
-    Scope(PhaseProfiler& prof, Phase p, std::uint64_t items) : prof_(prof.enabled() ? &prof : nullptr) {
-      if (prof_) prof_->enter(p, items);
+    Scope(PhaseProfiler& prof, Phase p, std::uint64_t items, bool count_call = true)
+        : prof_(prof.enabled() ? &prof : nullptr) {
+      if (prof_) prof_->enter(p, items, count_call);
     }
     ~Scope() {
       if (prof_) prof_->leave();
@@ -150,6 +169,9 @@ class PhaseProfiler {
     PhaseProfiler* prof_;
   };
   Scope scope(Phase p, std::uint64_t items = 0) { return Scope(*this, p, items); }
+  /// A scope that adds time and items but no call: work that completes a call
+  /// counted elsewhere (parallel growth's commit of a speculative Choose_Parent).
+  Scope continue_scope(Phase p, std::uint64_t items = 0) { return Scope(*this, p, items, false); }
 
   Profile profile;
   PhaseTrace trace;

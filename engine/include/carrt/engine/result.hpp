@@ -26,6 +26,10 @@ struct SolveStats {
   std::uint64_t ce_extensions = 0;       // CE_Extend calls
   std::uint64_t long_extensions = 0;     // CE_Extend calls that produced a path
   std::uint64_t standard_extensions = 0;  // Steer attempts, fall-backs included
+  std::uint64_t speculations_replayed = 0;   // parallel growth: samples recomputed at commit (Nearest changed)
+  std::uint64_t rewire_only_iterations = 0;  // iterations after max_vertices was reached
+  double speculate_s = 0.0;  // parallel growth: wall time of the parallel speculation phases
+  double commit_s = 0.0;     // parallel growth: wall time of the serial commits (Amdahl's serial part)
   double time_s = 0.0;                   // wall-clock solve time, seconds
 };
 

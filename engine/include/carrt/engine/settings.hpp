@@ -32,7 +32,7 @@ struct PlannerSettings {
   double time_limit_s = 1.0;
   std::uint64_t max_iterations = std::numeric_limits<std::uint64_t>::max();
   std::uint64_t seed = 1;
-  unsigned threads = 0;  // CE sample evaluation; 0 = all cores
+  unsigned threads = 0;  // workers growing the trees (and evaluating CE samples); 0 = all cores
   bool record_tree = false;  // copy both trees into PlanResult::tree
   // Per-phase time / calls / items in PlanResult::profile. Off by default: its clock
   // reads cost 3-5 % of a CARRT* solve and ~20 % of RRT's tiny iterations
@@ -45,6 +45,12 @@ struct PlannerSettings {
   // solve records a Checkpoint (best cost, iterations, tree sizes) in
   // PlanResult::checkpoints: one run gives the state at every deadline of a benchmark.
   std::vector<double> checkpoints_s;
+  // Memory bound: once |V_e| reaches max_vertices (root included) no vertex is
+  // added; iterations then only rewire existing vertices (0 = unlimited).
+  std::uint64_t max_vertices = 0;
+  // Parallel growth: samples speculated per round against the frozen trees
+  // (0: 8 per worker). Results do not depend on it (docs/parallel.md).
+  unsigned round_samples = 0;
 
   // RRT* (OMPL names)
   double range = 1.0;          // rho: steering range / extension unit

@@ -19,7 +19,9 @@ namespace carrt::spatial {
 /// trees, largest first so a nearest query prunes the small ones against a
 /// tight bound, plus fewer than Tail scanned points.
 /// Points must not move once inserted.
-/// Threading: not thread-safe (queries share a scratch buffer); one writer and no concurrent readers.
+/// Threading: insert() is a write; nearest() and the radius() overload with a
+/// caller-owned scratch buffer are const and safe from several threads at once
+/// while nobody inserts; knn() and the two-argument radius() share a scratch buffer.
 template <int D, std::size_t Tail = 256>
 class ForestIndex {
   static_assert(Tail > 0);
@@ -31,9 +33,13 @@ class ForestIndex {
   ForestIndex(const ForestIndex&) = delete;  // the trees' views point at this object's ids_
   ForestIndex& operator=(const ForestIndex&) = delete;
 
-  void insert(std::uint32_t id) {
+  /// Adds an id. With merge = false the id stays in the scanned tail even when
+  /// the tail is full, deferring the O(n log n) block build (a caller near its
+  /// deadline); the next insert with merge = true folds the whole tail in.
+  /// Deferral changes no query result, only its speed.
+  void insert(std::uint32_t id, bool merge = true) {
     ids_.push_back(id);
-    if (ids_.size() - covered_ < Tail) return;
+    if (!merge || ids_.size() - covered_ < Tail) return;
     std::size_t begin = covered_, count = ids_.size() - covered_;
     while (!blocks_.empty() && blocks_.back()->count <= count) {
       begin = blocks_.back()->view.offset;
@@ -77,19 +83,23 @@ class ForestIndex {
   }
 
   /// All ids within Euclidean distance r (strictly), ordered by (distance, id).
-  void radius(const double* q, double r, std::vector<std::uint32_t>& out) const {
-    matches_.clear();
+  void radius(const double* q, double r, std::vector<std::uint32_t>& out) const { radius(q, r, out, matches_); }
+
+  /// As radius() above with a caller-owned scratch buffer, so concurrent
+  /// queries (no concurrent insert) are safe.
+  void radius(const double* q, double r, std::vector<std::uint32_t>& out, std::vector<detail::Match>& scratch) const {
+    scratch.clear();
     detail::RadiusResult rs;
     rs.r2 = r * r;
-    rs.out = &matches_;
+    rs.out = &scratch;
     for (const auto& b : blocks_) {
       rs.offset = b->view.offset;
       b->tree.findNeighbors(rs, q, nanoflann::SearchParams(32, 0.0f, false));
     }
     rs.offset = 0;
     for (std::size_t i = covered_; i < ids_.size(); ++i) rs.addPoint(distance2(q, i), i);
-    for (auto& m : matches_) m.first = ids_[m.first];
-    detail::emit_sorted(matches_, out);
+    for (auto& m : scratch) m.first = ids_[m.first];
+    detail::emit_sorted(scratch, out);
   }
 
  private:
