@@ -24,6 +24,7 @@ carrt_add_test(planner_test planner_test.cc)
 carrt_add_test(shipped_scenarios_test shipped_scenarios_test.cc)
 carrt_add_test(cli_errors_test cli_errors_test.cc)
 carrt_add_test(reference_test reference_test.cc)
+carrt_add_test(parallel_test parallel_test.cc)
 
 # The CLI's result file, held against the independent standard-library checker.
 find_package(Python3 COMPONENTS Interpreter)

@@ -305,7 +305,9 @@ int main(int argc, char** argv) {
   plan->add_option("--time", po.time, "Wall-clock budget in seconds (> 0)")->capture_default_str();
   plan->add_option("--iterations", po.iterations, "Iteration limit (0: none)");
   plan->add_option("--seed", po.seed, "Random seed")->capture_default_str();
-  plan->add_option("--threads", po.threads, "Worker threads for CE sample evaluation (0: all cores)");
+  plan->add_option("--threads", po.threads, "Worker threads growing the trees (0: all cores; with --iterations the result does not depend on it)");
+  plan->add_option("--max-vertices", po.settings.max_vertices,
+                   "Cap on |V_e| (0: none); at the cap iterations only rewire existing vertices");
   plan->add_option("--out", po.out, "Write the result JSON here");
   plan->add_flag("--quiet", po.quiet, "Print nothing on success");
   plan->add_option("--trace", po.trace_file,

@@ -144,4 +144,40 @@ nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_n
   return j;
 }
 
+// ---- Solver: a solve that other threads can watch (best) and stop (cancel) ----
+
+struct Solver::Impl {
+  virtual ~Impl() = default;
+  virtual PlanResult solve() = 0;
+  virtual std::optional<BestSolution> best() const = 0;
+  virtual void cancel() noexcept = 0;
+};
+
+namespace {
+template <class Problem>
+struct SolverOn final : Solver::Impl {
+  SolverOn(PlaneScenario s, Problem p, PlannerKind kind, const PlannerSettings& settings)
+      : scenario(std::move(s)), problem(std::move(p)), planner(problem, kind, settings) {}
+  PlanResult solve() override { return planner.solve(); }
+  std::optional<BestSolution> best() const override { return planner.best(); }
+  void cancel() noexcept override { planner.cancel(); }
+  PlaneScenario scenario;  // keeps the grid alive
+  Problem problem;         // the planner holds a reference to it
+  Planner<Problem> planner;
+};
+}  // namespace
+
+Solver::Solver(const PlaneScenario& scenario, PlannerKind kind, const PlannerSettings& settings) {
+  settings.validate();
+  scenario.validate();
+  if (scenario.cost_type == CostType::Integral)
+    impl_ = std::make_unique<SolverOn<IntegralProblem>>(scenario, make_integral_problem(scenario), kind, settings);
+  else
+    impl_ = std::make_unique<SolverOn<WorkProblem>>(scenario, make_work_problem(scenario), kind, settings);
+}
+Solver::~Solver() = default;
+PlanResult Solver::solve() { return impl_->solve(); }
+std::optional<BestSolution> Solver::best() const { return impl_->best(); }
+void Solver::cancel() noexcept { impl_->cancel(); }
+
 }  // namespace carrt

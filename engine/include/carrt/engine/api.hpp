@@ -5,7 +5,9 @@
 //   carrt::PlaneScenario s = carrt::load_scenario("scenarios/p1-s1.json");
 //   carrt::PlannerSettings ps;  ps.time_limit_s = 2;  ps.seed = 1;
 //   carrt::PlanResult r = carrt::plan(s, carrt::parse_planner_kind("carrt-w"), ps);
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +15,7 @@
 #include "carrt/engine/result.hpp"
 #include "carrt/engine/scenario.hpp"
 #include "carrt/engine/settings.hpp"
+#include "carrt/engine/snapshot.hpp"
 
 namespace carrt {
 
@@ -53,6 +56,45 @@ nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_n
 /// (in_T: 1 for vertices of T, 0 for T_e only), the file of `carrt plan --dump-tree`
 /// that `carrt render --tree` draws. Thread-safe (pure); O(|V_e|).
 nlohmann::json tree_to_json(const TreeDump& t);
+
+/// A solve that other threads can watch and stop while it runs:
+///
+///   carrt::Solver solver(scenario, carrt::PlannerKind::CarrtW, settings);
+///   // on the solving thread:        carrt::PlanResult r = solver.solve();
+///   // on any other thread, any time: if (auto b = solver.best()) use(b->cost, b->path);
+///   //                                 solver.cancel();
+///
+/// Same planner, settings and results as plan(). Threading: solve() on one
+/// thread at a time; best() and cancel() from any threads, concurrently with
+/// solve() and with each other; the Solver must outlive those calls.
+class Solver {
+ public:
+  /// Validates settings and scenario (InputError) and prepares the planner
+  /// (free-space estimate); the time budget starts when solve() is called.
+  /// The scenario is copied (the grid is shared, read-only).
+  Solver(const PlaneScenario& scenario, PlannerKind kind, const PlannerSettings& settings);
+  ~Solver();
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
+
+  /// Runs until the time limit, the iteration limit or cancel(), as plan().
+  /// A second call continues growing the same trees with a fresh budget.
+  PlanResult solve();
+  /// The best path so far and its exact cost, as one consistent snapshot
+  /// (published by the solver after each improving iteration; never a torn
+  /// parent chain); nothing before the first goal path. Lock-free: never waits
+  /// for the solver, which never waits for readers. O(path length) (a copy).
+  std::optional<BestSolution> best() const;
+  /// Makes a running or later solve() return at its next deadline check
+  /// (within the deadline bounds of docs/parallel.md), with its best path.
+  /// Sticky. Any thread; O(1).
+  void cancel() noexcept;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
 
 /// Library version, "MAJOR.MINOR.PATCH" (project(carrt VERSION ...) in the top
 /// CMakeLists.txt, the same as the CMake package's carrt_VERSION). Static storage;

@@ -107,7 +107,8 @@ class Planner {
     const auto workers = static_cast<std::size_t>(arena_.max_concurrency());
     parallel_ = workers > 1;
     workers_ = std::vector<PhaseProfiler>(workers);
-    round_ = s_.round_samples > 0 ? s_.round_samples : 8 * workers;
+    round_ = s_.round_samples > 0 ? s_.round_samples : 16 * workers;
+    round_now_ = s_.round_samples > 0 ? s_.round_samples : workers;
     if (parallel_) specs_.resize(round_);
     start_clock();
   }
@@ -301,11 +302,11 @@ class Planner {
   /// then commits them in sample order. Workers only read the trees; the commit
   /// runs after they have all finished, so reads and writes never overlap.
   void grow_round() {
-    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(round_, s_.max_iterations - stats_.iterations));
+    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(round_now_, s_.max_iterations - stats_.iterations));
     frozen_size_ = tree_.size();
     r_spec_ = radius_for(std::max(static_cast<double>(frozen_size_) + 1.0, 3.0));  // >= every later radius
     t_added_.clear();
-    const std::uint64_t first = stats_.iterations;
+    const std::uint64_t first = stats_.iterations, replayed = stats_replayed_;
     const auto t_begin = Clock::now();
     arena_.execute([&] {
       tbb::parallel_for(
@@ -316,13 +317,36 @@ class Planner {
           tbb::simple_partitioner());
     });
     const auto t_commit = Clock::now();
-    for (std::size_t i = 0; i < n && !out_of_time(); ++i) {
+    std::size_t committed = 0;
+    for (; committed < n && !out_of_time(); ++committed) {
       if (s_.trace) prof_.set_tracing(trace_this_iteration(stats_.iterations));
-      iterate(stats_.iterations, specs_[i].done ? &specs_[i] : nullptr);
+      iterate(stats_.iterations, specs_[committed].done ? &specs_[committed] : nullptr);
       finish_iteration();
     }
-    stats_.speculate_s += std::chrono::duration<double>(t_commit - t_begin).count();
-    stats_.commit_s += std::chrono::duration<double>(Clock::now() - t_commit).count();
+    const auto t_end = Clock::now();
+    const double speculated = std::chrono::duration<double>(t_commit - t_begin).count();
+    stats_.speculate_s += speculated;
+    stats_.commit_s += std::chrono::duration<double>(t_end - t_commit).count();
+    if (s_.round_samples == 0) adapt_round(n, stats_replayed_ - replayed, speculated, t_end);
+  }
+
+  /// The next round's size (results do not depend on it): halve it while more
+  /// than a quarter of the speculations are wasted (a small tree, where each
+  /// commit moves many samples' nearest vertex, or long CE extensions), double
+  /// it up to round_ otherwise; and keep one round's speculation below an
+  /// eighth of the time left, so a round cut off by the deadline wastes little.
+  void adapt_round(std::size_t n, std::uint64_t replayed, double speculated, Clock::time_point now) {
+    if (4 * replayed > n) {
+      round_now_ = std::max<std::size_t>(1, round_now_ / 2);
+    } else {
+      round_now_ = std::min(round_, 2 * round_now_);
+    }
+    const double per_sample = speculated / static_cast<double>(n);
+    const double left = std::chrono::duration<double>(deadline_ - now).count();
+    if (per_sample > 0 && left > 0) {
+      const double fit = left / 8 / per_sample;
+      if (fit < static_cast<double>(round_now_)) round_now_ = std::max<std::size_t>(1, static_cast<std::size_t>(fit));
+    }
   }
 
   void finish_iteration() {
@@ -418,6 +442,7 @@ class Planner {
   /// The speculation's work after Nearest was wasted (its nearest vertex changed
   /// or the vertex cap was reached): take it out of the phase totals.
   void discard(const Speculation& sp) {
+    if (s_.max_vertices > 0 && frozen_size_ >= s_.max_vertices) return;  // it stopped after Nearest
     ++stats_replayed_;
     if (!workers_[sp.slot].enabled()) return;
     Profile& w = workers_[sp.slot].profile;
@@ -1261,7 +1286,8 @@ class Planner {
   SnapshotBoard<BestSolution> board_;
   // Parallel growth
   bool parallel_ = false;
-  std::size_t round_ = 1;
+  std::size_t round_ = 1;      // the largest round
+  std::size_t round_now_ = 1;  // the next round's size
   std::vector<Speculation> specs_;
   std::uint32_t frozen_size_ = 0;          // |V_e| when the round's speculation began
   double r_spec_ = 0;                      // the Near radius the speculation used

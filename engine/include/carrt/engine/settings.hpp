@@ -49,7 +49,7 @@ struct PlannerSettings {
   // added; iterations then only rewire existing vertices (0 = unlimited).
   std::uint64_t max_vertices = 0;
   // Parallel growth: samples speculated per round against the frozen trees
-  // (0: 8 per worker). Results do not depend on it (docs/parallel.md).
+  // (0: adaptive, up to 16 per worker). Results do not depend on it (docs/parallel.md).
   unsigned round_samples = 0;
 
   // RRT* (OMPL names)

@@ -1,0 +1,316 @@
+// Parallel tree growth: invariants, determinism across thread counts and round
+// sizes, the lock-free best-solution reader, the vertex cap, deadlines and
+// cancel. Small, iteration-bounded solves, so the suite also runs under
+// ThreadSanitizer (every suite name starts with "Parallel").
+#include <gtest/gtest.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "carrt/engine/api.hpp"
+#include "carrt/engine/plane_problem.hpp"
+#include "carrt/engine/planner.hpp"
+#include "carrt/engine/snapshot.hpp"
+#include "carrt/spatial/kd_index.hpp"
+#include "test_support.hpp"
+
+namespace carrt {
+namespace {
+
+PlaneScenario bumpy_with_obstacles(CostType type) {
+  auto map = test::grid_from(61, 61, -15, 15, [](double x, double y) {
+    return 0.55 + 0.5 * std::sin(0.4 * x) * std::cos(0.3 * y);
+  });
+  auto s = test::plane_scenario(std::move(map), {-11, -9}, {11, 10}, 1.0, type);
+  s.obstacles.boxes.push_back({{-4, -3}, {1, 4}});
+  s.obstacles.boxes.push_back({{4, 5}, {9, 7}});
+  s.obstacles.circles.push_back({{5, -4}, 2.0});
+  return s;
+}
+
+PlannerSettings iterations(std::uint64_t n, unsigned threads, std::uint64_t seed = 3) {
+  PlannerSettings s;
+  s.time_limit_s = 1e6;  // the iteration limit ends every solve here
+  s.max_iterations = n;
+  s.seed = seed;
+  s.threads = threads;
+  return s;
+}
+
+constexpr PlannerKind kAllPlanners[] = {PlannerKind::Rrt, PlannerKind::RrtStar, PlannerKind::CarrtW,
+                                        PlannerKind::CarrtM};
+
+/// T is a subtree of T_e, stored costs are the recomputed parent chains with
+/// exact edges, every edge is valid, no cycles, children lists match parents.
+template <class Problem>
+void expect_tree_invariants(const Problem& p, const TreeArena<2>& t) {
+  ASSERT_GT(t.size(), 1u);
+  EXPECT_EQ(t.parent[0], kNoVertex);
+  EXPECT_TRUE(t.in_t[0]);
+  std::size_t bad = 0;
+  for (std::uint32_t v = 1; v < t.size(); ++v) {
+    const auto par = t.parent[v];
+    ASSERT_LT(par, t.size()) << v;
+    if (t.in_t[v] && !t.in_t[par]) ++bad;
+    const double edge = p.objective.motion_cost(t.pos[par], t.pos[v]).value;
+    if (std::abs(t.edge_cost[v] - edge) > 1e-12 * (1 + edge)) ++bad;
+    if (std::abs(t.cost[v] - (t.cost[par] + edge)) > 1e-9 * (1 + t.cost[v])) ++bad;
+    if (!p.segment_valid(t.pos[par], t.pos[v])) ++bad;
+    std::uint32_t u = v, steps = 0;
+    while (u != 0 && steps <= t.size()) {
+      u = t.parent[u];
+      ++steps;
+    }
+    if (u != 0) ++bad;
+  }
+  EXPECT_EQ(bad, 0u);
+  std::size_t children = 0;
+  for (std::uint32_t v = 0; v < t.size(); ++v)
+    for (auto c = t.first_child[v]; c != kNoVertex; c = t.next_sibling[c]) {
+      EXPECT_EQ(t.parent[c], v);
+      ++children;
+    }
+  EXPECT_EQ(children, t.size() - 1);
+}
+
+template <class Problem>
+void expect_same_trees(const TreeArena<2>& a, const TreeArena<2>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.pos, b.pos);
+  EXPECT_EQ(a.parent, b.parent);
+  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.in_t, b.in_t);
+}
+
+void expect_honest(const PlaneScenario& s, const PlanResult& r) {
+  ASSERT_TRUE(r.solved);
+  const PathCheck c = check_path(s, r.path);
+  EXPECT_TRUE(c.valid) << c.problem;
+  EXPECT_NEAR(c.cost, r.cost, 1e-9 * r.cost);
+  EXPECT_NEAR(test::ref_path_cost(s, r.path), r.cost, 0.01 * r.cost);
+}
+
+class ParallelGrowth : public ::testing::TestWithParam<std::tuple<PlannerKind, CostType>> {};
+
+// Two workers grow the trees; the invariants hold and the trees are exactly
+// those of one worker (so Near ranged over all vertices, as in the sequential
+// algorithm), for a small and a large round.
+TEST_P(ParallelGrowth, KeepsTheInvariantsAndEqualsTheSequentialTrees) {
+  const auto [kind, type] = GetParam();
+  const auto s = bumpy_with_obstacles(type);
+  auto run = [&](const auto& problem) {
+    Planner one(problem, kind, iterations(1200, 1));
+    const PlanResult r1 = one.solve();
+    for (unsigned round : {0u, 5u}) {
+      auto settings = iterations(1200, 2);
+      settings.round_samples = round;
+      Planner two(problem, kind, settings);
+      const PlanResult r2 = two.solve();
+      expect_tree_invariants(problem, two.tree());
+      expect_same_trees<decltype(problem)>(one.tree(), two.tree());
+      EXPECT_EQ(r2.stats.iterations, 1200u);
+      EXPECT_EQ(r1.path, r2.path);
+      EXPECT_EQ(r1.cost, r2.cost);
+      EXPECT_EQ(r1.stats.vertices_t, r2.stats.vertices_t);
+      EXPECT_EQ(r1.stats.ce_extensions, r2.stats.ce_extensions);
+      expect_honest(s, r2);
+      for (std::size_t i = 1; i < r2.trace.size(); ++i) EXPECT_LT(r2.trace[i].cost, r2.trace[i - 1].cost);
+    }
+  };
+  if (type == CostType::Integral)
+    run(make_integral_problem(s));
+  else
+    run(make_work_problem(s));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllPlanners, ParallelGrowth,
+    ::testing::Combine(::testing::ValuesIn(kAllPlanners),
+                       ::testing::Values(CostType::Integral, CostType::MechanicalWork)),
+    [](const auto& param_info) {
+      return test::test_name(std::get<0>(param_info.param)) +
+             (std::get<1>(param_info.param) == CostType::Integral ? "_integral" : "_work");
+    });
+
+// Same seed: the same path for 1, 2 and 3 workers (3 oversubscribes this
+// machine) and for rounds of 1, 3 and 64 samples; another seed differs.
+TEST(ParallelDeterminism, SameSeedSamePathForAnyThreadCountAndRoundSize) {
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  for (const auto kind : {PlannerKind::RrtStar, PlannerKind::CarrtW, PlannerKind::CarrtM}) {
+    const auto base = plan(s, kind, iterations(700, 1, 9));
+    ASSERT_TRUE(base.solved) << planner_name(kind);
+    for (unsigned threads : {2u, 3u})
+      for (unsigned round : {1u, 3u, 64u}) {
+        auto settings = iterations(700, threads, 9);
+        settings.round_samples = round;
+        const auto r = plan(s, kind, settings);
+        EXPECT_EQ(r.path, base.path) << planner_name(kind) << " threads " << threads << " round " << round;
+        EXPECT_EQ(r.cost, base.cost);
+        EXPECT_EQ(r.stats.vertices_te, base.stats.vertices_te);
+      }
+    const auto other = plan(s, kind, iterations(700, 2, 10));
+    EXPECT_NE(other.path, base.path);
+  }
+}
+
+// A reader polls best() on another thread during a two-worker solve: every
+// snapshot is a valid path whose stored cost is its exact cost, costs never go
+// up, and the last snapshot is the result.
+TEST(ParallelReader, EverySnapshotIsAValidPathWithItsExactCost) {
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  Solver solver(s, PlannerKind::CarrtW, iterations(2500, 2, 5));
+  EXPECT_FALSE(solver.best().has_value());
+  std::atomic<bool> done{false};
+  PlanResult result;
+  tbb::task_arena solving(1, 0);  // one worker thread, no slot for this thread
+  solving.enqueue([&] {
+    result = solver.solve();
+    done.store(true, std::memory_order_release);
+  });
+  std::vector<BestSolution> seen;
+  while (!done.load(std::memory_order_acquire)) {
+    auto b = solver.best();
+    if (b && (seen.empty() || b->iterations != seen.back().iterations)) seen.push_back(std::move(*b));
+  }
+  ASSERT_TRUE(result.solved);
+  ASSERT_GE(seen.size(), 2u) << "the reader saw too few improvements while the solve ran";
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    const PathCheck c = check_path(s, seen[i].path);
+    EXPECT_TRUE(c.valid) << "snapshot " << i << ": " << c.problem;
+    EXPECT_NEAR(c.cost, seen[i].cost, 1e-9 * seen[i].cost) << "snapshot " << i;
+    if (i > 0) {
+      EXPECT_LT(seen[i].cost, seen[i - 1].cost);
+      EXPECT_GT(seen[i].iterations, seen[i - 1].iterations);
+    }
+  }
+  const auto last = solver.best();
+  ASSERT_TRUE(last.has_value());
+  EXPECT_EQ(last->cost, result.cost);
+  EXPECT_EQ(last->path, result.path);
+  // The anytime trace is made of the same snapshots.
+  EXPECT_EQ(result.trace.back().cost, result.cost);
+  EXPECT_EQ(result.trace.back().iterations, last->iterations);
+}
+
+TEST(ParallelSnapshotBoard, ReadersNeverSeeATornValue) {
+  SnapshotBoard<std::vector<std::uint64_t>> board;
+  constexpr std::uint64_t kPublishes = 20000;
+  std::atomic<bool> done{false};
+  std::atomic<std::uint64_t> reads{0}, torn{0}, backwards{0};
+  tbb::task_arena writer(1, 0);
+  writer.enqueue([&] {
+    for (std::uint64_t i = 1; i <= kPublishes; ++i) board.publish(std::vector<std::uint64_t>(1 + i % 37, i));
+    done.store(true, std::memory_order_release);
+  });
+  tbb::task_arena readers(2);
+  readers.execute([&] {
+    tbb::parallel_for(0, 2, [&](int) {
+      std::uint64_t last = 0;
+      while (!done.load(std::memory_order_acquire)) {
+        const auto v = board.read();
+        if (!v) continue;
+        reads.fetch_add(1, std::memory_order_relaxed);
+        const std::uint64_t id = v->front();
+        if (v->size() != 1 + id % 37) torn.fetch_add(1);
+        for (const auto x : *v)
+          if (x != id) torn.fetch_add(1);
+        if (id < last) backwards.fetch_add(1);
+        last = id;
+      }
+    });
+  });
+  EXPECT_GT(reads.load(), 0u);
+  EXPECT_EQ(torn.load(), 0u);
+  EXPECT_EQ(backwards.load(), 0u);
+  EXPECT_EQ(board.read()->front(), kPublishes);
+  EXPECT_LE(board.retired(), 2u);  // nobody reads now: at most the last two replaced ones wait
+}
+
+TEST(ParallelKdIndex, ConcurrentRadiusQueriesMatchSerialOnes) {
+  std::vector<std::array<double, 2>> pts;
+  kernels::Rng rng(7);
+  for (int i = 0; i < 3000; ++i) pts.push_back({rng.uniform(-10, 10), rng.uniform(-10, 10)});
+  spatial::KdIndex<2> index(pts);
+  for (std::uint32_t i = 0; i < pts.size(); ++i) index.insert(i);
+  std::vector<std::vector<std::uint32_t>> serial(400), parallel(400);
+  for (std::size_t q = 0; q < serial.size(); ++q) index.radius(pts[q * 7].data(), 1.3, serial[q]);
+  tbb::task_arena arena(2);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, parallel.size(), [&](std::size_t q) {
+      std::vector<spatial::detail::Match> scratch;
+      index.radius(pts[q * 7].data(), 1.3, parallel[q], scratch);
+    });
+  });
+  EXPECT_EQ(serial, parallel);
+}
+
+// |V_e| never exceeds max_vertices; at the cap the solve keeps rewiring, the
+// trees stay consistent and the result is the same on one and two workers.
+TEST(ParallelVertexCap, NeverExceededAndStillConsistent) {
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  const auto problem = make_integral_problem(s);
+  for (const auto kind : {PlannerKind::RrtStar, PlannerKind::CarrtW}) {
+    auto settings = iterations(3000, 2, 4);
+    settings.max_vertices = 600;
+    Planner two(problem, kind, settings);
+    const auto r = two.solve();
+    EXPECT_EQ(r.stats.vertices_te, 600u);
+    EXPECT_EQ(two.tree().size(), 600u);
+    EXPECT_GT(r.stats.rewire_only_iterations, 1000u);
+    expect_tree_invariants(problem, two.tree());
+    expect_honest(s, r);
+    settings.threads = 1;
+    Planner one(problem, kind, settings);
+    const auto r1 = one.solve();
+    EXPECT_EQ(r1.path, r.path);
+    EXPECT_EQ(r1.cost, r.cost);
+  }
+  auto bad = iterations(10, 1);
+  bad.max_vertices = 1;
+  EXPECT_THROW(plan(s, PlannerKind::RrtStar, bad), InputError);
+}
+
+// Generous wall-clock bounds only (the tight targets live in bench/deadline_bench).
+TEST(ParallelDeadline, AnUnboundedSolveReturnsSoonAfterItsBudget) {
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  PlannerSettings settings;
+  settings.time_limit_s = 0.05;
+  settings.threads = 2;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = plan(s, PlannerKind::CarrtM, settings);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(took, 1.0);
+  EXPECT_LE(r.stats.time_s, took);
+  if (r.solved) EXPECT_TRUE(check_path(s, r.path).valid);
+}
+
+TEST(ParallelDeadline, CancelEndsASolveWithItsBestPath) {
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  PlannerSettings settings;
+  settings.time_limit_s = 600;
+  settings.threads = 2;
+  Solver solver(s, PlannerKind::CarrtW, settings);
+  std::atomic<bool> done{false};
+  PlanResult result;
+  tbb::task_arena solving(1, 0);
+  solving.enqueue([&] {
+    result = solver.solve();
+    done.store(true, std::memory_order_release);
+  });
+  while (!solver.best() && !done.load(std::memory_order_acquire)) {
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  solver.cancel();
+  while (!done.load(std::memory_order_acquire)) {
+  }
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(took, 1.0);
+  expect_honest(s, result);
+}
+
+}  // namespace
+}  // namespace carrt
