@@ -285,7 +285,9 @@ TEST(ParallelDeadline, AnUnboundedSolveReturnsSoonAfterItsBudget) {
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(took, 1.0);
   EXPECT_LE(r.stats.time_s, took);
-  if (r.solved) EXPECT_TRUE(check_path(s, r.path).valid);
+  if (r.solved) {
+    EXPECT_TRUE(check_path(s, r.path).valid);
+  }
 }
 
 TEST(ParallelDeadline, CancelEndsASolveWithItsBestPath) {
