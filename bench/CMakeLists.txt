@@ -11,3 +11,8 @@ endfunction()
 carrt_add_benchmark(planner_bench planner_bench.cc)
 carrt_add_benchmark(kernels_bench kernels_bench.cc)
 carrt_add_benchmark(kdtree_bench kdtree_bench.cc)
+carrt_add_benchmark(deadline_bench deadline_bench.cc)
+# The full sweep (about 1 000 solves per thread count) takes about a minute; the smoke run takes 24.
+if(CARRT_BUILD_TESTS)
+  set_tests_properties(deadline_bench_smoke PROPERTIES ENVIRONMENT CARRT_DEADLINE_SOLVES=24)
+endif()

@@ -1,5 +1,6 @@
 #include "carrt/engine/api.hpp"
 
+#include <chrono>
 #include <cmath>
 
 #include "carrt/engine/plane_problem.hpp"
@@ -14,16 +15,17 @@ namespace carrt {
 const char* version() { return CARRT_VERSION; }
 
 PlanResult plan(const PlaneScenario& scenario, PlannerKind kind, const PlannerSettings& settings) {
+  const auto started = std::chrono::steady_clock::now();  // the budget covers the set-up too
   settings.validate();
   scenario.validate();
   if (scenario.cost_type == CostType::Integral) {
     const auto problem = make_integral_problem(scenario);
     Planner<IntegralProblem> planner(problem, kind, settings);
-    return planner.solve();
+    return planner.solve(started);
   }
   const auto problem = make_work_problem(scenario);
   Planner<WorkProblem> planner(problem, kind, settings);
-  return planner.solve();
+  return planner.solve(started);
 }
 
 namespace {

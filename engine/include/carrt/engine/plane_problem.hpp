@@ -119,19 +119,39 @@ struct PlaneProblem {
     return std::hypot(p[0] - goal_center[0], p[1] - goal_center[1]) <= goal_radius;
   }
   /// Lebesgue measure of the free space, estimated on a fixed 400 x 400 lattice
-  /// (deterministic; obstacles may overlap).
+  /// (deterministic; obstacles may overlap). Row by row, each obstacle tests
+  /// only the lattice points of its own x-range (plus one either side), with
+  /// the exact point predicates: the same count as testing every point, in
+  /// microseconds instead of milliseconds (it runs before a solve's clock).
   double free_volume() const {
     const double area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
     if (obstacles.empty()) return area;
     constexpr int n = 400;
-    int free = 0;
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) {
-        const double x = lo[0] + (j + 0.5) * (hi[0] - lo[0]) / n;
-        const double y = lo[1] + (i + 0.5) * (hi[1] - lo[1]) / n;
-        free += obstacles.contains(x, y) ? 0 : 1;
+    const double wx = (hi[0] - lo[0]) / n;
+    std::vector<unsigned char> blocked(n);
+    long long free = 0;
+    auto columns = [&](double a, double b, auto&& inside) {
+      const int j0 = std::max(0, static_cast<int>(std::floor((a - lo[0]) / wx - 0.5)) - 1);
+      const int j1 = std::min(n - 1, static_cast<int>(std::ceil((b - lo[0]) / wx - 0.5)) + 1);
+      for (int j = j0; j <= j1; ++j)
+        if (!blocked[j] && inside(lo[0] + (j + 0.5) * (hi[0] - lo[0]) / n)) blocked[j] = 1;
+    };
+    for (int i = 0; i < n; ++i) {
+      const double y = lo[1] + (i + 0.5) * (hi[1] - lo[1]) / n;
+      std::fill(blocked.begin(), blocked.end(), 0);
+      for (const auto& b : obstacles.boxes) {
+        if (!(b.min[1] <= y && y <= b.max[1])) continue;
+        columns(b.min[0], b.max[0], [&](double x) { return spatial::point_in_box(b, x, y); });
       }
-    return area * free / (double(n) * n);
+      for (const auto& c : obstacles.circles) {
+        const double dy = y - c.center[1];
+        if (!(dy * dy <= c.radius * c.radius)) continue;
+        const double half = std::sqrt(std::max(0.0, c.radius * c.radius - dy * dy));
+        columns(c.center[0] - half, c.center[0] + half, [&](double x) { return spatial::point_in_circle(c, x, y); });
+      }
+      for (const auto v : blocked) free += v ? 0 : 1;
+    }
+    return area * static_cast<double>(free) / (double(n) * n);
   }
 };
 

@@ -117,8 +117,11 @@ class Planner {
 
   /// Grows the trees until the time limit, the iteration limit or cancel() and
   /// returns the cheapest goal-reaching path of T_e.
-  PlanResult solve() {
-    start_clock();
+  PlanResult solve() { return solve(std::chrono::steady_clock::now()); }
+  /// As solve(), with the time budget counted from `started` (a caller's own
+  /// set-up before solve() then counts against the deadline too).
+  PlanResult solve(std::chrono::steady_clock::time_point started) {
+    start_clock(started);
     const bool profiling = s_.profile || s_.trace || s_.profile_every > 0;
     prof_.start(profiling, t0_, workers_.size());
     for (auto& w : workers_) w.start(profiling, t0_, 0);
@@ -272,8 +275,8 @@ class Planner {
     }
   }
 
-  void start_clock() {
-    t0_ = Clock::now();
+  void start_clock(Clock::time_point t0 = Clock::now()) {
+    t0_ = t0;
     deadline_ = t0_ + std::chrono::duration_cast<Clock::duration>(
                           std::chrono::duration<double>(std::min(s_.time_limit_s, 1e9)));
   }
@@ -987,7 +990,8 @@ class Planner {
       }
       {
         auto evaluation = c.prof.scope(Phase::CeEvaluate, N * (m + 1));
-        evaluate_blocks(N, [&](std::size_t begin, std::size_t count) { rank(&buf[begin * P], count, &costs[begin]); });
+        if (!evaluate_blocks(N, [&](std::size_t begin, std::size_t count) { rank(&buf[begin * P], count, &costs[begin]); }))
+          break;
       }
       std::vector<std::size_t> elite;
       {
@@ -1082,20 +1086,37 @@ class Planner {
   /// on the number of threads. Isolated: a worker waiting here for the other
   /// blocks runs only blocks of this call, never another speculation, so each
   /// worker's profiler sees properly nested phases.
+  /// False when the deadline passed before every block ran: the caller then
+  /// drops this CE iteration (its costs are incomplete) and keeps the best so far.
   template <class F>
-  void evaluate_blocks(std::size_t n, F&& f) {
+  bool evaluate_blocks(std::size_t n, F&& f) {
     constexpr std::size_t W = kernels::simd::kLanes;
     const std::size_t blocks = (n + W - 1) / W;
+    std::atomic<bool> late{false};
+    if (workers_.size() == 1) {  // one thread: no task arena to enter
+      for (std::size_t b = 0; b < blocks; ++b) {
+        if (out_of_time()) return false;
+        f(b * W, std::min(W, n - b * W));
+      }
+      return true;
+    }
     arena_.execute([&] {
       tbb::this_task_arena::isolate([&] {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
           const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
           block_event(slot, 'B');
-          for (std::size_t b = r.begin(); b != r.end(); ++b) f(b * W, std::min(W, n - b * W));
+          for (std::size_t b = r.begin(); b != r.end(); ++b) {
+            if (late.load(std::memory_order_relaxed) || out_of_time()) {
+              late.store(true, std::memory_order_relaxed);
+              break;
+            }
+            f(b * W, std::min(W, n - b * W));
+          }
           block_event(slot, 'E');
         });
       });
     });
+    return !late.load();
   }
   void block_event(std::size_t slot, char kind) {
     if (!parallel_) {
@@ -1168,7 +1189,7 @@ class Planner {
         }
         {
           auto evaluation = c.prof.scope(Phase::CeEvaluate, steps);
-          evaluate_blocks(N, [&](std::size_t begin, std::size_t count) {
+          const bool complete = evaluate_blocks(N, [&](std::size_t begin, std::size_t count) {
             constexpr std::size_t W = kernels::simd::kLanes;
             std::array<double, W> theta{}, ex{}, ey{};
             std::array<const double*, W> prim{};
@@ -1181,6 +1202,7 @@ class Planner {
                                             ex.data(), ey.data());
             for (std::size_t l = 0; l < count; ++l) ends[begin + l] = std::hypot(ex[l] - to[0], ey[l] - to[1]);
           });
+          if (!complete) break;
         }
         std::vector<std::size_t> elite;
         {
