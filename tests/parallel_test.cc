@@ -199,35 +199,44 @@ TEST(ParallelReader, EverySnapshotIsAValidPathWithItsExactCost) {
 TEST(ParallelSnapshotBoard, ReadersNeverSeeATornValue) {
   SnapshotBoard<std::vector<std::uint64_t>> board;
   constexpr std::uint64_t kPublishes = 20000;
-  std::atomic<bool> done{false};
+  std::atomic<bool> reading{false}, done{false};
   std::atomic<std::uint64_t> reads{0}, torn{0}, backwards{0};
-  tbb::task_arena writer(1, 0);
+  tbb::task_arena writer(1, 0);  // one worker thread writes; this thread reads
   writer.enqueue([&] {
-    for (std::uint64_t i = 1; i <= kPublishes; ++i) board.publish(std::vector<std::uint64_t>(1 + i % 37, i));
+    while (!reading.load(std::memory_order_acquire)) {
+    }
+    for (std::uint64_t i = 1; i <= kPublishes; ++i) {
+      board.publish(std::vector<std::uint64_t>(1 + i % 37, i));
+      // Every 500 publishes, wait for a read of a value, so reads and writes interleave.
+      if (i % 500 == 0) {
+        const auto seen = reads.load();
+        while (reads.load() == seen) {
+        }
+      }
+    }
     done.store(true, std::memory_order_release);
   });
-  tbb::task_arena readers(2);
-  readers.execute([&] {
-    tbb::parallel_for(0, 2, [&](int) {
-      std::uint64_t last = 0;
-      while (!done.load(std::memory_order_acquire)) {
-        const auto v = board.read();
-        if (!v) continue;
-        reads.fetch_add(1, std::memory_order_relaxed);
-        const std::uint64_t id = v->front();
-        if (v->size() != 1 + id % 37) torn.fetch_add(1);
-        for (const auto x : *v)
-          if (x != id) torn.fetch_add(1);
-        if (id < last) backwards.fetch_add(1);
-        last = id;
-      }
-    });
-  });
-  EXPECT_GT(reads.load(), 0u);
+  std::uint64_t last = 0;
+  while (!done.load(std::memory_order_acquire)) {
+    const auto v = board.read();
+    reading.store(true, std::memory_order_release);
+    if (!v) continue;
+    reads.fetch_add(1, std::memory_order_relaxed);
+    const std::uint64_t id = v->front();
+    if (v->size() != 1 + id % 37) torn.fetch_add(1);
+    for (const auto x : *v)
+      if (x != id) torn.fetch_add(1);
+    if (id < last) backwards.fetch_add(1);
+    last = id;
+  }
+  EXPECT_GE(reads.load(), kPublishes / 500);
   EXPECT_EQ(torn.load(), 0u);
   EXPECT_EQ(backwards.load(), 0u);
   EXPECT_EQ(board.read()->front(), kPublishes);
-  EXPECT_LE(board.retired(), 2u);  // nobody reads now: at most the last two replaced ones wait
+  // With no reader left, two more publishes free everything but the last replaced value.
+  board.publish({1});
+  board.publish({2});
+  EXPECT_LE(board.retired(), 1u);
 }
 
 TEST(ParallelKdIndex, ConcurrentRadiusQueriesMatchSerialOnes) {
