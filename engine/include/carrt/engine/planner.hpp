@@ -976,21 +976,30 @@ class Planner {
     rank(best.data(), 1, &best_cost);  // the straight line
     std::vector<double> buf(N * P), costs(N);
     CeOutcome out;
+    std::vector<Eigen::MatrixXd> chol;
+    std::uint64_t stream = 0;
     for (unsigned it = 0; it < s_.ce_iterations && !out_of_time(); ++it) {
       {
         auto sampling = c.prof.scope(Phase::CeSample, N);
-        const auto chol = kernels::cholesky_factors(g);
-        for (std::size_t i = 0; i < N; ++i) {
-          double* w = &buf[i * P];
-          kernels::sample_gaussians(g, chol, c.rng, w);
-          for (std::size_t j = 0; j < m; ++j)
-            for (std::size_t a = 0; a < k; ++a)
-              w[j * k + a] = std::clamp(w[j * k + a], problem_.lo[a], problem_.hi[a]);
-        }
+        chol = kernels::cholesky_factors(g);
+        stream = c.rng.next();
       }
       {
+        // Each sample is drawn from its own stream (this CE iteration's stream
+        // id, sample index), so drawing runs in parallel with the ranking and
+        // the samples depend neither on the thread count nor on the SIMD width.
         auto evaluation = c.prof.scope(Phase::CeEvaluate, N * (m + 1));
-        if (!evaluate_blocks(N, [&](std::size_t begin, std::size_t count) { rank(&buf[begin * P], count, &costs[begin]); }))
+        if (!evaluate_blocks(N, [&](std::size_t begin, std::size_t count) {
+              for (std::size_t i = begin; i < begin + count; ++i) {
+                double* w = &buf[i * P];
+                kernels::Rng rng(stream, i);
+                kernels::sample_gaussians(g, chol, rng, w);
+                for (std::size_t j = 0; j < m; ++j)
+                  for (std::size_t a = 0; a < k; ++a)
+                    w[j * k + a] = std::clamp(w[j * k + a], problem_.lo[a], problem_.hi[a]);
+              }
+              rank(&buf[begin * P], count, &costs[begin]);
+            }))
           break;
       }
       std::vector<std::size_t> elite;
@@ -1171,26 +1180,29 @@ class Planner {
       std::vector<double> closest(best);
       double closest_end = std::isfinite(best_cost) ? best_end : kInf;
       const auto n_near = std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(s_.ce_elite_near * static_cast<double>(N))));
+      std::vector<Eigen::MatrixXd> chol;
       for (unsigned it = 0; it < s_.ce_iterations && !out_of_time(); ++it) {
-        std::uint64_t steps = 0;  // rollout steps, for the profile
+        std::uint64_t stream;
         {
           auto sampling = c.prof.scope(Phase::CeSample, N);
-          const auto chol = kernels::cholesky_factors(g);
-          for (std::size_t i = 0; i < N; ++i) {
-            double* w = &buf[i * P];
-            kernels::sample_gaussians(g, chol, c.rng, w);
-            w[0] = std::clamp(w[0], -std::numbers::pi, std::numbers::pi);
-            for (std::size_t j = 0; j < m; ++j) {
-              w[1 + 2 * j] = std::clamp(w[1 + 2 * j], -up.u_max, up.u_max);
-              w[2 + 2 * j] = std::clamp(w[2 + 2 * j], 0.0, up.t_max);
-              steps += static_cast<std::uint64_t>(std::lround(w[2 + 2 * j] / up.dt));
-            }
-          }
+          chol = kernels::cholesky_factors(g);
+          stream = c.rng.next();
         }
         {
-          auto evaluation = c.prof.scope(Phase::CeEvaluate, steps);
+          auto evaluation = c.prof.scope(Phase::CeEvaluate);
+          // Each sample from its own stream, as for waypoints.
           const bool complete = evaluate_blocks(N, [&](std::size_t begin, std::size_t count) {
             constexpr std::size_t W = kernels::simd::kLanes;
+            for (std::size_t i = begin; i < begin + count; ++i) {
+              double* w = &buf[i * P];
+              kernels::Rng rng(stream, i);
+              kernels::sample_gaussians(g, chol, rng, w);
+              w[0] = std::clamp(w[0], -std::numbers::pi, std::numbers::pi);
+              for (std::size_t j = 0; j < m; ++j) {
+                w[1 + 2 * j] = std::clamp(w[1 + 2 * j], -up.u_max, up.u_max);
+                w[2 + 2 * j] = std::clamp(w[2 + 2 * j], 0.0, up.t_max);
+              }
+            }
             std::array<double, W> theta{}, ex{}, ey{};
             std::array<const double*, W> prim{};
             for (std::size_t l = 0; l < count; ++l) {
@@ -1202,6 +1214,12 @@ class Planner {
                                             ex.data(), ey.data());
             for (std::size_t l = 0; l < count; ++l) ends[begin + l] = std::hypot(ex[l] - to[0], ey[l] - to[1]);
           });
+          if (c.prof.enabled()) {  // rollout steps, the items of the profile
+            std::uint64_t steps = 0;
+            for (std::size_t i = 0; i < N; ++i)
+              for (std::size_t j = 0; j < m; ++j) steps += static_cast<std::uint64_t>(std::lround(buf[i * P + 2 + 2 * j] / up.dt));
+            c.prof.add_items(Phase::CeEvaluate, steps);
+          }
           if (!complete) break;
         }
         std::vector<std::size_t> elite;
