@@ -20,13 +20,14 @@
 namespace carrt {
 
 /// Plans on the scenario with the named planner. Throws InputError for invalid
-/// settings. Deterministic for a fixed seed and thread count when the iteration
-/// limit (not the clock) ends the solve.
-/// Also throws InputError when scenario.validate() fails. Blocks for at most
-/// about settings.time_limit_s seconds (the last iteration may overrun slightly).
+/// settings. Deterministic for a fixed seed, for every thread count, when the
+/// iteration limit (not the clock) ends the solve.
+/// Also throws InputError when scenario.validate() fails. Returns by
+/// settings.time_limit_s after the call (set-up included), give or take the
+/// overshoot of docs/performance.md (a fraction of a millisecond, typically).
 /// Thread-safe: the scenario is only read and each call builds its own Planner,
-/// so concurrent calls (on the same scenario too) are fine; each call evaluates
-/// CE samples on its own task arena of settings.threads workers (0 = all cores).
+/// so concurrent calls (on the same scenario too) are fine; each call grows its
+/// trees on its own task arena of settings.threads workers (0 = all cores).
 /// Cost: about O(n log n) for n iterations, plus the CE samples (N_t * N_iter
 /// polylines or rollouts per long extension).
 PlanResult plan(const PlaneScenario& scenario, PlannerKind kind, const PlannerSettings& settings);
