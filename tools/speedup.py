@@ -6,8 +6,8 @@ several thread counts, plus iterations per second, from `carrt plan` runs.
       --scenarios scenarios/p1-s1.json scenarios/p1o-s2.json ../shared/scenarios/p1*-s*.json \
       --ref ../shared/scenarios/README.md --seeds 5 --budget 1 --threads 1 2
 
-c_ref comes from the README table (| name | c_ref |) when the scenario is listed
-there, otherwise from `carrt reference`. Runs one solve at a time. A seed that
+c_ref comes from the README table (| name | c_ref |) for the scenarios in the
+README's directory, otherwise from `carrt reference`. Runs one solve at a time. A seed that
 never reaches the target counts as +inf (the median is then +inf when more
 than half do). Standard library only.
 """
@@ -32,10 +32,11 @@ def ref_table(path):
     return table
 
 
-def c_ref(carrt, scenario, table):
+def c_ref(carrt, scenario, table, ref_dir):
     name = os.path.splitext(os.path.basename(scenario))[0]
     name = json.load(open(scenario)).get("name", name)
-    if name in table:
+    # The table describes the scenarios next to it only (scenarios/ has its own p1-s1).
+    if name in table and os.path.realpath(os.path.dirname(scenario)) == ref_dir:
         return name, table[name]
     with tempfile.NamedTemporaryFile(suffix=".json") as f:
         subprocess.run([carrt, "reference", scenario, "--out", f.name], check=True, stdout=subprocess.DEVNULL)
@@ -66,13 +67,16 @@ def main():
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     a = ap.parse_args()
     table = ref_table(a.ref)
+    ref_dir = os.path.realpath(os.path.dirname(a.ref)) if a.ref else None
     head = "| scenario | c_ref | " + " | ".join(f"t to {a.gap:.0%}, {t} thr" for t in a.threads)
     head += " | ratio | " + " | ".join(f"it/s, {t} thr" for t in a.threads) + " | it/s ratio |"
     print(head)
     print("|" + "---|" * (head.count("|") - 1))
     ratios, it_ratios = [], []
     for scen in a.scenarios:
-        name, ref = c_ref(a.carrt, scen, table)
+        name, ref = c_ref(a.carrt, scen, table, ref_dir)
+        if os.path.realpath(os.path.dirname(scen)) != ref_dir:
+            name = os.path.relpath(scen)
         target = (1 + a.gap) * ref
         t_med, it_med = {}, {}
         for t in a.threads:

@@ -902,7 +902,7 @@ class Planner {
   void mark_in_t(std::uint32_t v) {
     tree_.in_t[v] = 1;
     index_t_.insert(v, merges_allowed());
-    t_added_.push_back(v);
+    if (parallel_) t_added_.push_back(v);
     ++vertices_t_;
   }
 
@@ -917,7 +917,7 @@ class Planner {
     index_te_.insert(v, merge);
     if (in_t) {
       if (carrt()) index_t_.insert(v, merge);
-      t_added_.push_back(v);
+      if (parallel_) t_added_.push_back(v);
       ++vertices_t_;
     }
     note_cost(v);
