@@ -19,9 +19,10 @@
 namespace {
 
 const std::vector<carrt::PlaneScenario>& scenarios() {
-  static const std::vector<carrt::PlaneScenario> s = {carrt::load_scenario(CARRT_SCENARIO_DIR "/p1-s1.json"),
-                                                     carrt::load_scenario(CARRT_SCENARIO_DIR "/p1o-s2.json"),
-                                                     carrt::load_scenario(CARRT_SCENARIO_DIR "/p2-s3.json")};
+  static const std::vector<carrt::PlaneScenario> s = {
+      carrt::load_scenario(CARRT_SCENARIO_DIR "/p1-s1.json"),
+      carrt::load_scenario(CARRT_SCENARIO_DIR "/p1o-s2.json"),
+      carrt::load_scenario(CARRT_SCENARIO_DIR "/p2-s3.json")};
   return s;
 }
 
@@ -39,7 +40,8 @@ std::vector<double> budgets(std::size_t n) {
   std::vector<double> out;
   for (int level = 0; level < 13; ++level) {
     const double b = 1e-3 * std::pow(10.0, level / 4.0);
-    const auto c = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(counts[level] * static_cast<double>(n) / 1002.0)));
+    const auto c = std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::lround(counts[level] * static_cast<double>(n) / 1002.0)));
     for (std::size_t i = 0; i < c; ++i) out.push_back(b);
   }
   return out;
@@ -90,7 +92,12 @@ void BM_DeadlineOvershoot(benchmark::State& state) {
   state.SetLabel("max: " + worst);
 }
 
-BENCHMARK(BM_DeadlineOvershoot)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_DeadlineOvershoot)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 

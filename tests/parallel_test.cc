@@ -118,7 +118,8 @@ TEST_P(ParallelGrowth, KeepsTheInvariantsAndEqualsTheSequentialTrees) {
       EXPECT_EQ(r1.stats.vertices_t, r2.stats.vertices_t);
       EXPECT_EQ(r1.stats.ce_extensions, r2.stats.ce_extensions);
       expect_honest(s, r2);
-      for (std::size_t i = 1; i < r2.trace.size(); ++i) EXPECT_LT(r2.trace[i].cost, r2.trace[i - 1].cost);
+      for (std::size_t i = 1; i < r2.trace.size(); ++i)
+        EXPECT_LT(r2.trace[i].cost, r2.trace[i - 1].cost);
     }
   };
   if (type == CostType::Integral)
@@ -127,14 +128,15 @@ TEST_P(ParallelGrowth, KeepsTheInvariantsAndEqualsTheSequentialTrees) {
     run(make_work_problem(s));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllPlanners, ParallelGrowth,
-    ::testing::Combine(::testing::ValuesIn(kAllPlanners),
-                       ::testing::Values(CostType::Integral, CostType::MechanicalWork)),
-    [](const auto& param_info) {
-      return test::test_name(std::get<0>(param_info.param)) +
-             (std::get<1>(param_info.param) == CostType::Integral ? "_integral" : "_work");
-    });
+INSTANTIATE_TEST_SUITE_P(AllPlanners, ParallelGrowth,
+                         ::testing::Combine(::testing::ValuesIn(kAllPlanners),
+                                            ::testing::Values(CostType::Integral,
+                                                              CostType::MechanicalWork)),
+                         [](const auto& param_info) {
+                           return test::test_name(std::get<0>(param_info.param)) +
+                                  (std::get<1>(param_info.param) == CostType::Integral ? "_integral"
+                                                                                       : "_work");
+                         });
 
 // Same seed: the same path for 1, 2 and 3 workers (3 oversubscribes this
 // machine) and for rounds of 1, 3 and 64 samples; another seed differs.
@@ -148,7 +150,8 @@ TEST(ParallelDeterminism, SameSeedSamePathForAnyThreadCountAndRoundSize) {
         auto settings = iterations(700, threads, 9);
         settings.round_samples = round;
         const auto r = plan(s, kind, settings);
-        EXPECT_EQ(r.path, base.path) << planner_name(kind) << " threads " << threads << " round " << round;
+        EXPECT_EQ(r.path, base.path)
+            << planner_name(kind) << " threads " << threads << " round " << round;
         EXPECT_EQ(r.cost, base.cost);
         EXPECT_EQ(r.stats.vertices_te, base.stats.vertices_te);
       }
@@ -174,7 +177,8 @@ TEST(ParallelReader, EverySnapshotIsAValidPathWithItsExactCost) {
   std::vector<BestSolution> seen;
   while (!done.load(std::memory_order_acquire)) {
     auto b = solver.best();
-    if (b && (seen.empty() || b->iterations != seen.back().iterations)) seen.push_back(std::move(*b));
+    if (b && (seen.empty() || b->iterations != seen.back().iterations))
+      seen.push_back(std::move(*b));
   }
   ASSERT_TRUE(result.solved);
   ASSERT_GE(seen.size(), 2u) << "the reader saw too few improvements while the solve ran";

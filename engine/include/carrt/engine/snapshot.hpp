@@ -99,8 +99,8 @@ class SnapshotBoard {
   std::atomic<T*> current_{nullptr};
   std::atomic<unsigned> phase_{0};
   mutable std::atomic<std::uint64_t> readers_[2]{};
-  std::uint64_t epoch_ = 0;        // writer only
-  std::vector<Retired> retired_;   // writer only
+  std::uint64_t epoch_ = 0;       // writer only
+  std::vector<Retired> retired_;  // writer only
 };
 
 }  // namespace carrt
