@@ -15,7 +15,8 @@ inline constexpr std::uint32_t kNoVertex = std::numeric_limits<std::uint32_t>::m
 /// closed under taking parents (Update_Tree keeps it so). Children are an
 /// intrusive singly linked list (first_child / next_sibling). Costs only
 /// decrease (rewiring needs a strict improvement), so no rewire can create a
-/// cycle. Threading: single writer, no concurrent readers.
+/// cycle. Threading: one writer at a time, and readers only while nobody
+/// writes (parallel growth reads it from all workers between commits).
 template <int D>
 struct TreeArena {
   using State = std::array<double, D>;
