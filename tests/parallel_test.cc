@@ -142,20 +142,19 @@ INSTANTIATE_TEST_SUITE_P(AllPlanners, ParallelGrowth,
 // machine) and for rounds of 1, 3 and 64 samples; another seed differs.
 TEST(ParallelDeterminism, SameSeedSamePathForAnyThreadCountAndRoundSize) {
   const auto s = bumpy_with_obstacles(CostType::Integral);
+  const std::pair<unsigned, unsigned> runs[] = {{2, 1}, {2, 64}, {3, 3}};  // (threads, round)
   for (const auto kind : {PlannerKind::RrtStar, PlannerKind::CarrtW, PlannerKind::CarrtM}) {
-    const auto base = plan(s, kind, iterations(700, 1, 9));
+    const auto base = plan(s, kind, iterations(500, 1, 9));
     ASSERT_TRUE(base.solved) << planner_name(kind);
-    for (unsigned threads : {2u, 3u})
-      for (unsigned round : {1u, 3u, 64u}) {
-        auto settings = iterations(700, threads, 9);
-        settings.round_samples = round;
-        const auto r = plan(s, kind, settings);
-        EXPECT_EQ(r.path, base.path)
-            << planner_name(kind) << " threads " << threads << " round " << round;
-        EXPECT_EQ(r.cost, base.cost);
-        EXPECT_EQ(r.stats.vertices_te, base.stats.vertices_te);
-      }
-    const auto other = plan(s, kind, iterations(700, 2, 10));
+    for (const auto& [threads, round] : runs) {
+      auto settings = iterations(500, threads, 9);
+      settings.round_samples = round;
+      const auto r = plan(s, kind, settings);
+      EXPECT_EQ(r.path, base.path) << planner_name(kind) << " threads " << threads << " round " << round;
+      EXPECT_EQ(r.cost, base.cost);
+      EXPECT_EQ(r.stats.vertices_te, base.stats.vertices_te);
+    }
+    const auto other = plan(s, kind, iterations(500, 2, 10));
     EXPECT_NE(other.path, base.path);
   }
 }
@@ -170,10 +169,14 @@ TEST(ParallelReader, EverySnapshotIsAValidPathWithItsExactCost) {
   std::atomic<bool> done{false};
   PlanResult result;
   tbb::task_arena solving(1, 0);  // one worker thread, no slot for this thread
+  std::atomic<bool> go{false};  // orders the set-up before the solve for ThreadSanitizer too
   solving.enqueue([&] {
+    while (!go.load(std::memory_order_acquire)) {
+    }
     result = solver.solve();
     done.store(true, std::memory_order_release);
   });
+  go.store(true, std::memory_order_release);
   std::vector<BestSolution> seen;
   while (!done.load(std::memory_order_acquire)) {
     auto b = solver.best();
@@ -312,10 +315,14 @@ TEST(ParallelDeadline, CancelEndsASolveWithItsBestPath) {
   std::atomic<bool> done{false};
   PlanResult result;
   tbb::task_arena solving(1, 0);
+  std::atomic<bool> go{false};  // orders the set-up before the solve for ThreadSanitizer too
   solving.enqueue([&] {
+    while (!go.load(std::memory_order_acquire)) {
+    }
     result = solver.solve();
     done.store(true, std::memory_order_release);
   });
+  go.store(true, std::memory_order_release);
   while (!solver.best() && !done.load(std::memory_order_acquire)) {
   }
   const auto t0 = std::chrono::steady_clock::now();

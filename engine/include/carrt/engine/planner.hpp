@@ -311,14 +311,19 @@ class Planner {
     t_added_.clear();
     const std::uint64_t first = stats_.iterations, replayed = stats_replayed_;
     const auto t_begin = Clock::now();
+    std::atomic<std::uint64_t> hb{0};
+    hb.fetch_add(1, std::memory_order_acq_rel);  // see handoff below
     arena_.execute([&] {
       tbb::parallel_for(
           tbb::blocked_range<std::size_t>(0, n, 1),
           [&](const auto& r) {
+            (void)hb.load(std::memory_order_acquire);
             for (std::size_t i = r.begin(); i != r.end(); ++i) speculate(specs_[i], first + i);
+            hb.fetch_add(1, std::memory_order_acq_rel);
           },
           tbb::simple_partitioner());
     });
+    (void)hb.load(std::memory_order_acquire);
     const auto t_commit = Clock::now();
     std::size_t committed = 0;
     for (; committed < n && !out_of_time(); ++committed) {
@@ -332,6 +337,12 @@ class Planner {
     stats_.commit_s += std::chrono::duration<double>(t_end - t_commit).count();
     if (s_.round_samples == 0) adapt_round(n, stats_replayed_ - replayed, speculated, t_end);
   }
+
+  // handoff: oneTBB's own task hand-over already orders the solving thread's
+  // writes before the workers' reads and back, but inside an uninstrumented
+  // libtbb ThreadSanitizer cannot see it; the acquire/release pairs on a local
+  // counter around each parallel loop state the same order in a form it sees
+  // (a few atomic operations per task).
 
   /// The next round's size (results do not depend on it): halve it while more
   /// than a quarter of the speculations are wasted (a small tree, where each
@@ -1102,6 +1113,7 @@ class Planner {
     constexpr std::size_t W = kernels::simd::kLanes;
     const std::size_t blocks = (n + W - 1) / W;
     std::atomic<bool> late{false};
+    std::atomic<std::uint64_t> hb{0};  // the handoff of grow_round
     if (workers_.size() == 1) {  // one thread: no task arena to enter
       for (std::size_t b = 0; b < blocks; ++b) {
         if (out_of_time()) return false;
@@ -1109,9 +1121,11 @@ class Planner {
       }
       return true;
     }
+    hb.fetch_add(1, std::memory_order_acq_rel);
     arena_.execute([&] {
       tbb::this_task_arena::isolate([&] {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+          (void)hb.load(std::memory_order_acquire);
           const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
           block_event(slot, 'B');
           for (std::size_t b = r.begin(); b != r.end(); ++b) {
@@ -1122,9 +1136,11 @@ class Planner {
             f(b * W, std::min(W, n - b * W));
           }
           block_event(slot, 'E');
+          hb.fetch_add(1, std::memory_order_acq_rel);
         });
       });
     });
+    (void)hb.load(std::memory_order_acquire);
     return !late.load();
   }
   void block_event(std::size_t slot, char kind) {
