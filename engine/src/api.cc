@@ -1,5 +1,6 @@
 #include "carrt/engine/api.hpp"
 
+#include <chrono>
 #include <cmath>
 
 #include "carrt/engine/plane_problem.hpp"
@@ -14,16 +15,17 @@ namespace carrt {
 const char* version() { return CARRT_VERSION; }
 
 PlanResult plan(const PlaneScenario& scenario, PlannerKind kind, const PlannerSettings& settings) {
+  const auto started = std::chrono::steady_clock::now();  // the budget covers the set-up too
   settings.validate();
   scenario.validate();
   if (scenario.cost_type == CostType::Integral) {
     const auto problem = make_integral_problem(scenario);
     Planner<IntegralProblem> planner(problem, kind, settings);
-    return planner.solve();
+    return planner.solve(started);
   }
   const auto problem = make_work_problem(scenario);
   Planner<WorkProblem> planner(problem, kind, settings);
-  return planner.solve();
+  return planner.solve(started);
 }
 
 namespace {
@@ -135,7 +137,49 @@ nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_n
                 {"long_extensions", r.stats.long_extensions},
                 {"standard_extensions", r.stats.standard_extensions},
                 {"time_s", r.stats.time_s}};
+  if (r.stats.speculations_replayed > 0) j["stats"]["speculations_replayed"] = r.stats.speculations_replayed;
+  if (r.stats.commit_s > 0) {
+    j["stats"]["speculate_s"] = r.stats.speculate_s;
+    j["stats"]["commit_s"] = r.stats.commit_s;
+  }
+  if (r.stats.rewire_only_iterations > 0) j["stats"]["rewire_only_iterations"] = r.stats.rewire_only_iterations;
   return j;
 }
+
+// ---- Solver: a solve that other threads can watch (best) and stop (cancel) ----
+
+struct Solver::Impl {
+  virtual ~Impl() = default;
+  virtual PlanResult solve() = 0;
+  virtual std::optional<BestSolution> best() const = 0;
+  virtual void cancel() noexcept = 0;
+};
+
+namespace {
+template <class Problem>
+struct SolverOn final : Solver::Impl {
+  SolverOn(PlaneScenario s, Problem p, PlannerKind kind, const PlannerSettings& settings)
+      : scenario(std::move(s)), problem(std::move(p)), planner(problem, kind, settings) {}
+  PlanResult solve() override { return planner.solve(); }
+  std::optional<BestSolution> best() const override { return planner.best(); }
+  void cancel() noexcept override { planner.cancel(); }
+  PlaneScenario scenario;  // keeps the grid alive
+  Problem problem;         // the planner holds a reference to it
+  Planner<Problem> planner;
+};
+}  // namespace
+
+Solver::Solver(const PlaneScenario& scenario, PlannerKind kind, const PlannerSettings& settings) {
+  settings.validate();
+  scenario.validate();
+  if (scenario.cost_type == CostType::Integral)
+    impl_ = std::make_unique<SolverOn<IntegralProblem>>(scenario, make_integral_problem(scenario), kind, settings);
+  else
+    impl_ = std::make_unique<SolverOn<WorkProblem>>(scenario, make_work_problem(scenario), kind, settings);
+}
+Solver::~Solver() = default;
+PlanResult Solver::solve() { return impl_->solve(); }
+std::optional<BestSolution> Solver::best() const { return impl_->best(); }
+void Solver::cancel() noexcept { impl_->cancel(); }
 
 }  // namespace carrt
