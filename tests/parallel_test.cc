@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <thread>
 #include <vector>
 
 #include "carrt/engine/api.hpp"
@@ -254,13 +255,15 @@ TEST(ParallelKdIndex, ConcurrentRadiusQueriesMatchSerialOnes) {
   for (std::uint32_t i = 0; i < pts.size(); ++i) index.insert(i);
   std::vector<std::vector<std::uint32_t>> serial(400), parallel(400);
   for (std::size_t q = 0; q < serial.size(); ++q) index.radius(pts[q * 7].data(), 1.3, serial[q]);
-  tbb::task_arena arena(2);
-  arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, parallel.size(), [&](std::size_t q) {
+  {
+    // Two plain threads (joined by jthread's destructor), interleaving their queries:
+    // ThreadSanitizer sees their start and join, which it cannot in Debian's oneTBB.
+    auto queries = [&](std::size_t first) {
       std::vector<spatial::detail::Match> scratch;
-      index.radius(pts[q * 7].data(), 1.3, parallel[q], scratch);
-    });
-  });
+      for (std::size_t q = first; q < parallel.size(); q += 2) index.radius(pts[q * 7].data(), 1.3, parallel[q], scratch);
+    };
+    std::jthread a(queries, 0), b(queries, 1);
+  }
   EXPECT_EQ(serial, parallel);
 }
 
