@@ -22,16 +22,7 @@
 namespace carrt {
 namespace {
 
-PlaneScenario bumpy_with_obstacles(CostType type) {
-  auto map = test::grid_from(61, 61, -15, 15, [](double x, double y) {
-    return 0.55 + 0.5 * std::sin(0.4 * x) * std::cos(0.3 * y);
-  });
-  auto s = test::plane_scenario(std::move(map), {-11, -9}, {11, 10}, 1.0, type);
-  s.obstacles.boxes.push_back({{-4, -3}, {1, 4}});
-  s.obstacles.boxes.push_back({{4, 5}, {9, 7}});
-  s.obstacles.circles.push_back({{5, -4}, 2.0});
-  return s;
-}
+using test::bumpy_with_obstacles;
 
 PlannerSettings iterations(std::uint64_t n, unsigned threads, std::uint64_t seed = 3) {
   PlannerSettings s;

@@ -119,4 +119,17 @@ inline double ref_path_cost(const PlaneScenario& s, const std::vector<std::vecto
   return total;
 }
 
+/// A smooth bumpy cost map (or height map) on [-15, 15]^2 with two boxes and a disc
+/// between the start (-11, -9) and the goal disc around (11, 10): the planner tests' scene.
+inline PlaneScenario bumpy_with_obstacles(CostType type) {
+  auto map = grid_from(61, 61, -15, 15, [](double x, double y) {
+    return 0.55 + 0.5 * std::sin(0.4 * x) * std::cos(0.3 * y);
+  });
+  auto s = plane_scenario(std::move(map), {-11, -9}, {11, 10}, 1.0, type);
+  s.obstacles.boxes.push_back({{-4, -3}, {1, 4}});
+  s.obstacles.boxes.push_back({{4, 5}, {9, 7}});
+  s.obstacles.circles.push_back({{5, -4}, 2.0});
+  return s;
+}
+
 }  // namespace carrt::test
