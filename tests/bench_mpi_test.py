@@ -203,6 +203,15 @@ def wait_for_lines(out, k, proc):
 
 
 def kill_and_resume(a, name, kill_all):
+    # The kill races the sweep's last jobs: on a loaded machine the sweep can finish
+    # between the third journal line and the kill. Then nothing was interrupted and
+    # the attempt says nothing about --resume, so it is repeated (at most 3 times).
+    for attempt in range(3):
+        if kill_once(a, name, kill_all, last=attempt == 2):
+            return
+
+
+def kill_once(a, name, kill_all, last):
     out = fresh(a, name)
     # Own session: Open MPI puts every rank in a process group of its own, so the
     # session is what holds mpirun and its ranks together.
@@ -229,6 +238,9 @@ def kill_and_resume(a, name, kill_all):
             proc.kill()
         proc.communicate()
     before = journal_keys(out)
+    if len(before) == N_JOBS and not last:
+        print("%s: the sweep finished before the kill landed; again" % name)
+        return False
     if not 3 <= len(before) < N_JOBS:
         raise Failed("after the kill the journal holds %d job lines; expected 3 .. %d" % (len(before), N_JOBS - 1))
     if os.path.exists(os.path.join(out, "rows.csv")):
@@ -241,6 +253,7 @@ def kill_and_resume(a, name, kill_all):
     if after[:len(before)] != before:
         raise Failed("resume changed the finished lines of the journal")
     same_as_single(a, out)
+    return True
 
 
 def case(a):
