@@ -35,6 +35,14 @@ if(ompl_FOUND OR OMPL_FOUND)
 --planners ompl-rrtstar,ompl-informed-rrtstar,ompl-bitstar,ompl-trrt,carrt-w \
 --scenarios '${PROJECT_SOURCE_DIR}/scenarios/shared/p1o-s2.json' '${PROJECT_SOURCE_DIR}/scenarios/toy-valley.json'")
     set_tests_properties(carrt_ompl_smoke PROPERTIES TIMEOUT 120)
+    # Regression: 100 short BIT* runs on the toy valley, whose free descents made the
+    # exact edge costs round below the heuristic; before the heuristics were shrunk
+    # (kHeuristicShrink) 5-12 % of such runs crashed inside OMPL's BIT*.
+    add_test(NAME carrt_ompl_bitstar_descents
+             COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/ompl_bitstar' && '$<TARGET_FILE:carrt_ompl>' bench \
+--no-progress --out '${CMAKE_CURRENT_BINARY_DIR}/ompl_bitstar' --seeds 100 --deadlines 0.01,0.03 --jobs 2 \
+--planners ompl-bitstar --scenarios '${PROJECT_SOURCE_DIR}/scenarios/toy-valley.json'")
+    set_tests_properties(carrt_ompl_bitstar_descents PROPERTIES TIMEOUT 120)
   endif()
 else()
   message(STATUS "carrt: carrt_ompl not built (no OMPL; apt-get install libompl-dev, or tools/install-deps.sh --bench)")

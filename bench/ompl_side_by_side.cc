@@ -100,18 +100,29 @@ class ExactMotion : public ob::MotionValidator {
   const P& p_;
 };
 
+// The heuristics OMPL sees are c_min * distance shrunk by this factor. On a descent
+// the mechanical work of an edge is epsilon times the sum of its ~1 cm steps, which
+// rounding can put 1e-13 below epsilon * distance: an admissible bound in exact
+// arithmetic that is not one in floating point. BIT* prunes a vertex when g + h is
+// strictly worse than its solution cost, so such an edge on its best path made it
+// disconnect part of that path, and OMPL 1.5.2 then dereferenced the missing parent
+// in BITstar::bestPathFromGoalToStart (a segfault in about 5-12 % of 0.03 s BIT*
+// runs on the toy valley; cf. ompl/ompl#1317). 1e-9 is far above that rounding and
+// far below any cost difference the benchmarks resolve.
+constexpr double kHeuristicShrink = 1.0 - 1e-9;
+
 // The same cost as the carrt planners: motion cost = the exact edge cost of the
 // scenario's cost definition (direction of travel for mechanical work), heuristic =
-// c_min * distance (the smallest cost per metre the map allows), additive with
-// identity 0. stateCost (used only by T-RRT's cost range) is the cost density
-// C(x) + epsilon for P1 and the potential energy m g h(x) for P2.
+// c_min * distance (the smallest cost per metre the map allows, times
+// kHeuristicShrink), additive with identity 0. stateCost (used only by T-RRT's cost
+// range) is the cost density C(x) + epsilon for P1 and the potential energy m g h(x) for P2.
 template <class P>
 class ExactObjective : public ob::OptimizationObjective {
  public:
   ExactObjective(const ob::SpaceInformationPtr& si, const P& p)
       : ob::OptimizationObjective(si), p_(p) {
     description_ = "carrt exact edge cost";
-    c_min_ = p_.objective.heuristic(Point2{0, 0}, Point2{1, 0}).value;
+    c_min_ = kHeuristicShrink * p_.objective.heuristic(Point2{0, 0}, Point2{1, 0}).value;
     setCostThreshold(ob::Cost(
         -std::numeric_limits<double>::infinity()));  // never "good enough": run to the budget
     const Point2 c = p_.goal_center;
@@ -132,7 +143,7 @@ class ExactObjective : public ob::OptimizationObjective {
     return ob::Cost(p_.objective.motion_cost(point_of(s1), point_of(s2)).value);
   }
   ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
-    return ob::Cost(p_.objective.heuristic(point_of(s1), point_of(s2)).value);
+    return ob::Cost(kHeuristicShrink * p_.objective.heuristic(point_of(s1), point_of(s2)).value);
   }
   bool isSymmetric() const override { return P::Objective::kSymmetric; }
 
