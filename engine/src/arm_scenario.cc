@@ -6,49 +6,14 @@
 
 #include "carrt/engine/arm_problem.hpp"
 #include "carrt/engine/errors.hpp"
+#include "json_fields.hpp"
 
 namespace carrt {
 namespace {
 
 using nlohmann::json;
 using kernels::ArmSide;
-
-// The same message shapes as the plane loader (scenario.cc): "scenario field 'x.y': ...".
-[[noreturn]] void fail_field(const std::string& path, const std::string& what) {
-  throw InputError("scenario field '" + path + "': " + what);
-}
-
-std::string join(const std::string& prefix, const std::string& key) {
-  return prefix.empty() ? key : prefix + "." + key;
-}
-
-const json& require(const json& obj, const std::string& prefix, const char* key) {
-  if (!obj.is_object()) fail_field(prefix.empty() ? "(top level)" : prefix, "must be an object");
-  auto it = obj.find(key);
-  if (it == obj.end()) fail_field(join(prefix, key), "missing");
-  return *it;
-}
-
-void check_keys(const json& obj, const std::string& prefix, std::initializer_list<const char*> allowed) {
-  if (!obj.is_object()) fail_field(prefix.empty() ? "(top level)" : prefix, "must be an object");
-  for (const auto& item : obj.items()) {
-    bool ok = false;
-    for (const char* a : allowed) ok = ok || item.key() == a;
-    if (!ok) fail_field(join(prefix, item.key()), "unknown field");
-  }
-}
-
-double number(const json& v, const std::string& path) {
-  if (!v.is_number()) fail_field(path, "must be a number");
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) fail_field(path, "must be finite");
-  return d;
-}
-
-std::string string_at(const json& v, const std::string& path) {
-  if (!v.is_string()) fail_field(path, "must be a string");
-  return v.get<std::string>();
-}
+using namespace json_fields;
 
 std::vector<double> numbers(const json& v, const std::string& path, std::size_t n) {
   if (!v.is_array() || v.size() != n) fail_field(path, "must be an array of " + std::to_string(n) + " numbers");

@@ -12,70 +12,17 @@
 
 #include "carrt/engine/errors.hpp"
 #include "carrt/kernels/rng.hpp"
+#include "json_fields.hpp"
 
 namespace carrt {
 namespace {
 
 using nlohmann::json;
-
-std::string join(const std::string& prefix, const std::string& key) {
-  return prefix.empty() ? key : prefix + "." + key;
-}
-
-[[noreturn]] void fail_field(const std::string& path, const std::string& what) {
-  throw InputError("scenario field '" + path + "': " + what);
-}
-
-const json& require(const json& obj, const std::string& prefix, const char* key) {
-  if (!obj.is_object()) fail_field(prefix.empty() ? "(top level)" : prefix, "must be an object");
-  auto it = obj.find(key);
-  if (it == obj.end()) fail_field(join(prefix, key), "missing");
-  return *it;
-}
-
-// Unknown keys are errors: a misspelt optional field would otherwise silently
-// fall back to its default.
-void check_keys(const json& obj, const std::string& prefix, std::initializer_list<const char*> allowed) {
-  if (!obj.is_object()) return;
-  for (const auto& item : obj.items()) {
-    bool ok = false;
-    for (const char* a : allowed) ok = ok || item.key() == a;
-    if (!ok) fail_field(join(prefix, item.key()), "unknown field");
-  }
-}
-
-double number(const json& v, const std::string& path) {
-  if (!v.is_number()) fail_field(path, "must be a number");
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) fail_field(path, "must be finite");
-  if (!(std::fabs(d) <= kMaxMagnitude)) fail_field(path, "magnitude above the limit of 1e15");
-  return d;
-}
-
-double number_field(const json& obj, const std::string& prefix, const char* key) {
-  return number(require(obj, prefix, key), join(prefix, key));
-}
-
-double number_or(const json& obj, const std::string& prefix, const char* key, double dflt) {
-  if (!obj.contains(key)) return dflt;
-  return number(obj.at(key), join(prefix, key));
-}
-
-double positive_or(const json& obj, const std::string& prefix, const char* key, double dflt) {
-  const double v = number_or(obj, prefix, key, dflt);
-  if (!(v > 0)) fail_field(join(prefix, key), "must be > 0");
-  return v;
-}
+using namespace json_fields;
 
 std::array<double, 2> vec2(const json& v, const std::string& path) {
   if (!v.is_array() || v.size() != 2) fail_field(path, "must be an array of 2 numbers");
   return {number(v[0], path + "[0]"), number(v[1], path + "[1]")};
-}
-
-std::string string_field(const json& obj, const std::string& prefix, const char* key) {
-  const json& v = require(obj, prefix, key);
-  if (!v.is_string()) fail_field(join(prefix, key), "must be a string");
-  return v.get<std::string>();
 }
 
 void bounds2(const json& v, const std::string& path, double out[2][2]) {
