@@ -66,8 +66,9 @@ install(TARGETS carrt_kernels carrt_spatial carrt_engine EXPORT carrtTargets
         ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS carrt RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 install(PROGRAMS tools/render.py DESTINATION "${CARRT_INSTALL_DATADIR}")
-# The arm pictures (render.py calls render_arm.py, which uses the model in nao_arm.py).
-install(PROGRAMS tools/render_arm.py tools/nao_arm.py DESTINATION "${CARRT_INSTALL_DATADIR}")
+# The arm pictures (render.py calls render_arm.py, which uses the model in nao_arm.py)
+# and the input helpers both share (render_io.py).
+install(PROGRAMS tools/render_arm.py tools/nao_arm.py tools/render_io.py DESTINATION "${CARRT_INSTALL_DATADIR}")
 install(EXPORT carrtTargets NAMESPACE carrt:: DESTINATION "${CARRT_INSTALL_CMAKEDIR}")
 configure_package_config_file(cmake/carrtConfig.cmake.in "${PROJECT_BINARY_DIR}/carrtConfig.cmake"
                               INSTALL_DESTINATION "${CARRT_INSTALL_CMAKEDIR}"

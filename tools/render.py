@@ -34,6 +34,8 @@ import os
 import re
 import sys
 
+from render_io import InputProblem, is_number, read_json
+
 PROG = "render.py"
 DPI = 100
 DEFAULT_WIDTH = 900
@@ -54,30 +56,12 @@ def legend_entries(s, r, tree):
     return 2 + (2 if tree is not None else 0) + (1 if r.path else 0) + (1 if s.boxes or s.circles else 0)
 
 
-class InputProblem(Exception):
-    """Bad input: exit status 2."""
-
-
 def fail(status, message):
     print("%s: error: %s" % (PROG, message), file=sys.stderr)
     sys.exit(status)
 
 
 # ---------------------------------------------------------------- reading ----
-
-def read_json(path, what):
-    try:
-        with open(path, "r", encoding="utf-8") as f:
-            return json.load(f)
-    except OSError as e:
-        raise InputProblem("%s file '%s': cannot be read (%s)" % (what, path, e.strerror or e))
-    except (ValueError, UnicodeDecodeError) as e:
-        raise InputProblem("%s file '%s': malformed JSON (%s)" % (what, path, e))
-
-
-def is_number(v):
-    return not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(float(v))
-
 
 class Fields:
     """Typed access to one JSON document, with messages naming the file and field."""

@@ -22,30 +22,13 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import nao_arm  # noqa: E402
+from render_io import InputProblem, is_number, read_json  # noqa: E402
 
 JOINT_SPEED = 0.5   # rad/s along the joint-space path
 SAMPLE_STEP = 0.02  # rad between plotted samples
 DPI = 100
 DEFAULT_SIZE = (1000, 800)
 COLOURS = ("tab:red", "tab:green", "tab:blue", "tab:orange", "tab:purple")
-
-
-class InputProblem(Exception):
-    pass
-
-
-def read_json(path, what):
-    try:
-        with open(path, "r", encoding="utf-8") as f:
-            return json.load(f)
-    except OSError as e:
-        raise InputProblem("%s file '%s': cannot be read (%s)" % (what, path, e.strerror or e))
-    except (ValueError, UnicodeDecodeError) as e:
-        raise InputProblem("%s file '%s': malformed JSON (%s)" % (what, path, e))
-
-
-def is_number(v):
-    return not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(float(v))
 
 
 def load(scenario_path, result_path):
