@@ -208,6 +208,23 @@ TEST(BenchSuite, UnknownPlannerIsRejectedBeforeAnyJob) {
   fs::remove_all(ro.out_dir);
 }
 
+TEST(BenchSuite, ShippedSuitesLoadWithTheirScenarios) {
+  // bench/suites/*.json: the suite files of docs/results.md and docs/benchmarks.md.
+  // OMPL planner names are claimed by a stand-in backend (carrt_ompl serves them).
+  const std::vector<carrt::bench::Backend> ompl = {
+      {{"ompl-rrtstar", "ompl-informed-rrtstar", "ompl-bitstar", "ompl-trrt"}, &fake_job}};
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(CARRT_SCENARIO_DIR) / ".." / "bench" / "suites")) {
+    if (e.path().extension() != ".json") continue;
+    SCOPED_TRACE(e.path().string());
+    const auto suite = carrt::bench::load_suite(e.path());
+    const auto prepared = carrt::bench::prepare_suite(suite, ompl);
+    EXPECT_EQ(prepared.scenarios.size(), suite.scenarios.size());
+    ++n;
+  }
+  EXPECT_GE(n, 5u);
+}
+
 TEST(BenchJobs, KeyOrderIsScenarioPlannerNumericSeed) {
   json j = tiny_suite();
   j["planners"] = {"rrtstar", "carrt-w", "rrt"};
@@ -342,6 +359,46 @@ TEST_F(BenchRun, RealPlannersIterationBoundedAgreeAcrossWorkers) {
   const json cache = json::parse(read_text(dir_ / "one" / "c_ref.json"));
   EXPECT_EQ(cache["p1o-s2"]["source"], "reference");
   EXPECT_GT(cache["p1o-s2"]["c_ref"].get<double>(), 10.0);
+}
+
+TEST_F(BenchRun, ArmScenariosRunWithAnUnknownReference) {
+  // P3 (Fig. 14): joint-space scenarios run like plane ones; without a suite c_ref
+  // the gap columns stay empty, with one they are filled.
+  json j = tiny_suite();
+  j["scenarios"] = {std::string(CARRT_SCENARIO_DIR) + "/p3-toy-1arm.json",
+                    {{"file", std::string(CARRT_SCENARIO_DIR) + "/p3-toy-2arm.json"}, {"c_ref", 5.0}}};
+  j["planners"] = {"rrtstar", "carrt-w"};
+  j["seeds"] = 1;
+  j["deadlines"] = {1000.0, 2000.0};
+  j["max_iterations"] = 300;
+  j["settings"] = {{"*", {{"range", 1.0}}}, {"carrt-w", {{"ce_threshold", 3.0}}}};
+  const auto suite = carrt::bench::parse_suite(j, ".");
+  ASSERT_TRUE(carrt::bench::run_suite(suite, options("arm", 2), {}).complete);
+  const auto journal = carrt::bench::read_journal(dir_ / "arm" / "journal.jsonl");
+  ASSERT_EQ(journal.jobs.size(), 4u);
+  for (const auto& jo : journal.jobs) {
+    EXPECT_EQ(jo.iterations, 300u) << jo.key.str();
+    ASSERT_EQ(jo.rows.size(), 2u);
+    if (jo.solved) {
+      EXPECT_TRUE(jo.path_valid) << jo.key.str();
+      EXPECT_GT(jo.path_length, 0.0) << jo.key.str();  // radians in joint space
+      EXPECT_EQ(jo.rows.back().cost, jo.cost) << jo.key.str();
+    }
+  }
+  const json rows = json::parse(read_text(dir_ / "arm" / "rows.json"))["rows"];
+  ASSERT_EQ(rows.size(), 8u);
+  for (const auto& r : rows) {
+    if (r["scenario"] == "p3-toy-1arm") {
+      EXPECT_TRUE(r["c_ref"].is_null()) << r.dump();
+      EXPECT_TRUE(r["gap"].is_null()) << r.dump();
+    } else {
+      EXPECT_EQ(r["c_ref"].get<double>(), 5.0) << r.dump();
+      if (r["solved"].get<bool>()) {
+        EXPECT_TRUE(r["gap"].is_number()) << r.dump();
+      }
+    }
+  }
+  EXPECT_NE(read_text(dir_ / "arm" / "summary.md").find("p3-toy-1arm (c_ref unknown"), std::string::npos);
 }
 
 TEST_F(BenchRun, CliBadSuiteExitsTwoNamingTheField) {

@@ -396,8 +396,11 @@ JobOutput JobOutput::from_json(const json& j) {
 namespace {
 double path_length(const std::vector<std::vector<double>>& path) {
   double len = 0;
-  for (std::size_t i = 1; i < path.size(); ++i)
-    len += std::hypot(path[i][0] - path[i - 1][0], path[i][1] - path[i - 1][1]);
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    double sq = 0;
+    for (std::size_t k = 0; k < path[i].size(); ++k) sq += (path[i][k] - path[i - 1][k]) * (path[i][k] - path[i - 1][k]);
+    len += std::sqrt(sq);
+  }
   return len;
 }
 }  // namespace
@@ -916,13 +919,19 @@ std::map<std::string, double> resolve_c_ref(const Suite& suite,
                cache[s.name].value("file", "") == s.file.string() &&
                cache[s.name].value("source", "") == "reference") {
       s.c_ref = num_from(cache[s.name]["c_ref"]);
+    } else if (!std::holds_alternative<PlaneScenario>(s.scenario)) {
+      std::fprintf(stderr,
+                   "carrt bench: c_ref of %s: unknown (the reference solver is 2-D; give one in the "
+                   "suite as {\"file\": ..., \"c_ref\": ...}), so its gaps are left empty\n",
+                   s.name.c_str());
+      s.c_ref = kInf;
     } else {
       std::fprintf(stderr,
                    "carrt bench: c_ref of %s: running the reference solver once (cached in %s)\n",
                    s.name.c_str(), cache_file.c_str());
       ReferenceSettings rs;
       rs.threads = threads;
-      const ReferenceResult r = reference_solve(s.scenario, rs);
+      const ReferenceResult r = reference_solve(std::get<PlaneScenario>(s.scenario), rs);
       s.c_ref = r.cost;
       cache[s.name] = {{"c_ref", num_or_null(r.cost)},
                        {"file", s.file.string()},
@@ -968,8 +977,8 @@ std::vector<PreparedScenario> prepare_scenarios(const Suite& suite) {
   for (std::size_t i = 0; i < suite.scenarios.size(); ++i) {
     PreparedScenario p;
     p.file = suite.scenarios[i].file;
-    p.scenario = load_scenario(p.file);
-    p.name = p.scenario.name;
+    p.scenario = load_any_scenario(p.file);
+    p.name = scenario_name(p.scenario);
     if (std::find(names.begin(), names.end(), p.name) != names.end())
       fail("scenarios[" + std::to_string(i) + "]", "a second scenario named '" + p.name + "'");
     if (p.name.find_first_of("/\\") != std::string::npos || p.name.empty())

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "carrt/engine/arm_scenario.hpp"
 #include "carrt/engine/errors.hpp"
 #include "carrt/engine/result.hpp"
 #include "carrt/engine/scenario.hpp"
@@ -99,7 +100,7 @@ struct JobOutput {
   double cost =
       kInf;  // final cost (carrt: the planner's, checked with check_path; OMPL: recomputed)
   bool path_valid = false;  // check_path accepted the final path
-  double path_length = 0;   // metres
+  double path_length = 0;   // metres (plane) or radians (joint space), Euclidean
   std::uint64_t iterations = 0;
   std::uint64_t vertices_te = 0;
   double time_s = 0;                            // solve time
@@ -110,11 +111,13 @@ struct JobOutput {
   static JobOutput from_json(const nlohmann::json& j);
 };
 
-/// A scenario loaded once for all its jobs (read-only, shared by workers).
+/// A scenario loaded once for all its jobs (read-only, shared by workers): a
+/// plane scenario (P1, P2) or a Nao arm scenario (P3). c_ref stays +inf (unknown)
+/// for an arm scenario unless the suite gives one: the reference solver is 2-D.
 struct PreparedScenario {
   std::string name;
   std::filesystem::path file;
-  PlaneScenario scenario;
+  Scenario scenario;
   double c_ref = kInf;
 };
 
