@@ -25,7 +25,7 @@ find_package(ompl QUIET)
 if(ompl_FOUND OR OMPL_FOUND)
   add_executable(carrt_ompl ompl_side_by_side.cc)
   target_include_directories(carrt_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-  target_link_libraries(carrt_ompl PRIVATE carrt_bench ${OMPL_LIBRARIES})
+  target_link_libraries(carrt_ompl PRIVATE carrt_bench_mpi ${OMPL_LIBRARIES})
   if(CARRT_BUILD_TESTS)
     # Smoke run: every OMPL planner and one carrt planner, one seed, 0.2 s, on a P1 and a P2 scenario.
     # (A fresh output directory each run: an existing journal is only continued with --resume.)
@@ -43,6 +43,24 @@ if(ompl_FOUND OR OMPL_FOUND)
 --no-progress --out '${CMAKE_CURRENT_BINARY_DIR}/ompl_bitstar' --seeds 100 --deadlines 0.01,0.03 --jobs 2 \
 --planners ompl-bitstar --scenarios '${PROJECT_SOURCE_DIR}/scenarios/toy-valley.json'")
     set_tests_properties(carrt_ompl_bitstar_descents PROPERTIES TIMEOUT 120)
+    # The OMPL planners are 2-D: an arm scenario is bad input (exit 2, named), not a crash.
+    add_test(NAME carrt_ompl_rejects_arm_scenarios
+             COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/ompl_arm'; out=$('$<TARGET_FILE:carrt_ompl>' bench \
+--no-progress --out '${CMAKE_CURRENT_BINARY_DIR}/ompl_arm' --seeds 1 --deadlines 0.05 --planners ompl-rrtstar \
+--scenarios '${PROJECT_SOURCE_DIR}/scenarios/p3-toy-1arm.json' 2>&1); rc=$?; echo \"$out\"; \
+test $rc -eq 2 && echo \"$out\" | grep -q 'OMPL planners run on 2-D scenarios only'")
+    set_tests_properties(carrt_ompl_rejects_arm_scenarios PROPERTIES TIMEOUT 60)
+    if(CARRT_HAVE_MPI)
+      # carrt_ompl bench --mpi: two ranks, OMPL and carrt jobs, every job journalled once.
+      add_test(NAME carrt_ompl_mpi
+               COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/ompl_mpi' && \
+OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader,tcp \
+OMPI_MCA_btl_vader_single_copy_mechanism=none '${CARRT_MPIEXEC}' -n 2 --oversubscribe '$<TARGET_FILE:carrt_ompl>' bench \
+--mpi --no-progress --out '${CMAKE_CURRENT_BINARY_DIR}/ompl_mpi' --seeds 2 --deadlines 0.05 --jobs 1 \
+--planners ompl-rrtstar,carrt-w --scenarios '${PROJECT_SOURCE_DIR}/scenarios/shared/p1o-s2.json' && \
+test $(grep -c '\"key\"' '${CMAKE_CURRENT_BINARY_DIR}/ompl_mpi/journal.jsonl') -eq 4")
+      set_tests_properties(carrt_ompl_mpi PROPERTIES TIMEOUT 120 RESOURCE_LOCK bench_mpi)
+    endif()
   endif()
 else()
   message(STATUS "carrt: carrt_ompl not built (no OMPL; apt-get install libompl-dev, or tools/install-deps.sh --bench)")

@@ -3,6 +3,7 @@
 // (docs/benchmarks.md, "OMPL side by side").
 //
 //   carrt_ompl bench suite.json --out out/   # planners "ompl-rrtstar", "carrt-w", ...
+//   mpirun -np 4 carrt_ompl bench suite.json --out out/ --mpi   # over MPI (docs/cluster.md)
 //
 // OMPL sees the scenario through three adapters: a state validity checker and an
 // exact motion validator (carrt's segment test against the bounds and obstacles,
@@ -34,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_mpi.hpp"
 #include "bench_runner.hpp"
 #include "carrt/engine/api.hpp"
 #include "carrt/engine/plane_problem.hpp"
@@ -202,8 +204,8 @@ std::uint64_t as_count(const std::function<std::string()>& f) {
 }
 
 template <class P>
-JobOutput run_on(const P& prob, const carrt::bench::PreparedScenario& ps,
-                 const carrt::bench::Suite& suite, const JobKey& key) {
+JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario, const carrt::bench::Suite& suite,
+                 const JobKey& key) {
   const carrt::PlannerSettings cs = carrt::bench::planner_settings(suite, key.planner);
   auto space = std::make_shared<ob::RealVectorStateSpace>(2);
   ob::RealVectorBounds bounds(2);
@@ -296,7 +298,7 @@ JobOutput run_on(const P& prob, const carrt::bench::PreparedScenario& ps,
       const Point2 q = point_of(path->getState(i));
       pts.push_back({q[0], q[1]});
     }
-    const carrt::PathCheck check = carrt::check_path(ps.scenario, pts);
+    const carrt::PathCheck check = carrt::check_path(scenario, pts);
     o.path_valid = check.valid;
     if (check.valid) {
       o.solved = true;
@@ -336,9 +338,13 @@ JobOutput run_on(const P& prob, const carrt::bench::PreparedScenario& ps,
 
 JobOutput run_ompl_job(const carrt::bench::PreparedScenario& ps, const carrt::bench::Suite& suite,
                        const JobKey& key) {
-  if (ps.scenario.cost_type == carrt::CostType::Integral)
-    return run_on(carrt::make_integral_problem(ps.scenario), ps, suite, key);
-  return run_on(carrt::make_work_problem(ps.scenario), ps, suite, key);
+  const auto* plane = std::get_if<carrt::PlaneScenario>(&ps.scenario);
+  if (!plane)
+    throw carrt::InputError("job " + key.str() + ": scenario '" + ps.name +
+                            "' is a joint-space (arm) scenario; the OMPL planners run on 2-D scenarios only");
+  if (plane->cost_type == carrt::CostType::Integral)
+    return run_on(carrt::make_integral_problem(*plane), *plane, suite, key);
+  return run_on(carrt::make_work_problem(*plane), *plane, suite, key);
 }
 
 }  // namespace
@@ -352,6 +358,10 @@ int main(int argc, char** argv) {
   carrt::bench::CliOptions bo;
   auto* bench = app.add_subcommand("bench", "Run a benchmark suite (docs/benchmarks.md)");
   carrt::bench::add_cli_options(*bench, bo);
+  // --mpi: the same distributed sweep as `carrt bench --mpi` (docs/cluster.md); every
+  // rank runs this binary, so every rank serves the OMPL planners too.
+  carrt::bench::MpiOptions bmo;
+  carrt::bench::add_mpi_cli_options(*bench, bmo);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -359,7 +369,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    return carrt::bench::run_cli(bo, {carrt::bench::Backend{kPlanners, &run_ompl_job}});
+    return carrt::bench::run_bench_cli(bo, bmo, {carrt::bench::Backend{kPlanners, &run_ompl_job}});
   } catch (const carrt::InputError& e) {
     std::fprintf(stderr, "carrt_ompl: error: %s\n", e.what());
     return 2;

@@ -5,7 +5,7 @@
 #       -fsanitize=address,undefined -fno-sanitize-recover=undefined, then every CTest
 #       except install_and_consume (it builds examples/ against the installed static
 #       libraries without the sanitizer runtime, which cannot link). The `carrt bench
-#       --mpi` tests (bench_mpi_*) run in a second pass with leak detection off: Open
+#       --mpi` tests (bench_mpi_*, carrt_ompl_mpi) run in a second pass with leak detection off: Open
 #       MPI allocates for the life of the process in MPI_Init and in components it
 #       dlopens and unloads, which LeakSanitizer reports and no suppression can name
 #       (the frames are "<unknown module>"); ASan's other checks and UBSan stay on.
@@ -44,12 +44,12 @@ if [ "$what" = asan ] || [ "$what" = all ]; then
   echo "== carrt test suite under AddressSanitizer + UndefinedBehaviorSanitizer ($build)"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir "$build" --output-on-failure --parallel "$jobs" --timeout 900 -E '^(install_and_consume|bench_mpi_.*)$'
-  if ctest --test-dir "$build" -N -R '^bench_mpi_' | grep -q 'Test *#'; then
+    ctest --test-dir "$build" --output-on-failure --parallel "$jobs" --timeout 900 -E '^(install_and_consume|bench_mpi_.*|carrt_ompl_mpi)$'
+  if ctest --test-dir "$build" -N -R '^(bench_mpi_.*|carrt_ompl_mpi)$' | grep -q 'Test *#'; then
     echo "== carrt bench --mpi tests under ASan + UBSan, leak detection off (Open MPI's own allocations)"
     ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1 \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      ctest --test-dir "$build" --output-on-failure --timeout 900 -R '^bench_mpi_'
+      ctest --test-dir "$build" --output-on-failure --timeout 900 -R '^(bench_mpi_.*|carrt_ompl_mpi)$'
   fi
 fi
 
