@@ -73,6 +73,43 @@ void BM_ArmCollision(benchmark::State& state) {
 }
 BENCHMARK(BM_ArmCollision);
 
+// One dual-arm edge check (ArmProblem::segment_valid's interior points) of
+// joint-space length 0.5 rad cut into 25 steps, in the hand-over scene: the
+// scalar reference (one configuration at a time) against the batched check (one
+// configuration per SIMD lane, bounding boxes first). Arg 0 scalar, 1 batched.
+void BM_ArmMotionFree(benchmark::State& state) {
+  const std::vector<spatial::Box3> boxes = {{{0.12, -0.30, -0.02}, {0.40, 0.30, 0.0}},
+                                            {{0.10, -0.13, 0.0}, {0.30, -0.085, 0.07}}};
+  const ArmCollisionModel model({ArmSide::Right, ArmSide::Left}, boxes, {});
+  // Free start configurations only: the planners check edges from tree vertices.
+  std::vector<std::array<double, 10>> from, to;
+  for (const auto& q : random_states(4096)) {
+    if (model.collides(q.data())) continue;
+    from.push_back(q);
+    if (from.size() == 256) break;
+  }
+  kernels::Rng rng(6);
+  for (const auto& q : from) {
+    std::array<double, 10> d, b;
+    double len = 0;
+    for (std::size_t j = 0; j < 10; ++j) len += (d[j] = rng.uniform(-1.0, 1.0)) * d[j];
+    for (std::size_t j = 0; j < 10; ++j) b[j] = q[j] + 0.5 * d[j] / std::sqrt(len);
+    to.push_back(b);
+  }
+  const bool batched = state.range(0) == 1;
+  std::size_t i = 0, n_free = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % from.size();
+    const bool f = batched ? model.motion_free(from[k].data(), to[k].data(), 25)
+                           : model.motion_free_scalar(from[k].data(), to[k].data(), 25);
+    n_free += f ? 1 : 0;
+    benchmark::DoNotOptimize(f);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+  state.counters["free_share"] = static_cast<double>(n_free) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_ArmMotionFree)->Arg(0)->Arg(1);
+
 }  // namespace
 
 BENCHMARK_MAIN();

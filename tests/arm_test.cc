@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +17,7 @@
 #include "carrt/engine/arm_problem.hpp"
 #include "carrt/kernels/nao_arm.hpp"
 #include "carrt/kernels/rng.hpp"
+#include "carrt/kernels/simd.hpp"
 #include "carrt/spatial/collision3d.hpp"
 #include "test_support.hpp"
 
@@ -345,6 +347,18 @@ TEST(ArmScenarioLoader, RejectsBadFieldsNamingThem) {
   j = toy_json();
   j["cost"]["speed"] = 1;
   EXPECT_NE(load_error(j).find("'cost.speed': unknown field"), std::string::npos);
+  // The plane loader's limits hold here too (one set of field readers).
+  j = toy_json();
+  j["obstacles"].push_back({{"type", "box"}, {"min", {2e15, 0, 0}}, {"max", {3e15, 1, 1}}});
+  EXPECT_NE(load_error(j).find("'obstacles[0].min[0]': magnitude above the limit of 1e15"), std::string::npos)
+      << load_error(j);
+  j = toy_json();
+  j["cost"]["epsilon"] = 1e300;
+  EXPECT_NE(load_error(j).find("'cost.epsilon': magnitude above the limit of 1e15"), std::string::npos)
+      << load_error(j);
+  j = toy_json();
+  j["cost"] = 3;
+  EXPECT_NE(load_error(j).find("'cost': must be an object"), std::string::npos) << load_error(j);
   EXPECT_EQ(load_error(toy_json()), "(accepted)");
 }
 
@@ -376,6 +390,67 @@ TEST(ArmProblemTest, LimitsCollisionsGoalAndHeuristic) {
     EXPECT_LE(p.objective.heuristic(a, b).value, p.objective.motion_cost(a, b).value);
     EXPECT_LE(pm.objective.heuristic(a, b).value, pm.objective.motion_cost(a, b).value);
     EXPECT_NEAR(p.objective.motion_cost(a, b).value, p.objective.motion_cost(b, a).value, 1e-12);
+  }
+}
+
+TEST(NaoArmPoints, ScalarAndLanesAgreeWithTheForwardKinematics) {
+  kernels::Rng rng(31);
+  constexpr std::size_t L = kernels::simd::kLanes;
+  for (const ArmSide side : {ArmSide::Right, ArmSide::Left})
+    for (int rep = 0; rep < 50; ++rep) {
+      std::array<Q, L> qs;
+      for (auto& q : qs) q = random_q(rng, side);
+      kernels::simd::Batch lanes[5];
+      for (std::size_t j = 0; j < 5; ++j) {
+        alignas(64) double v[L];
+        for (std::size_t l = 0; l < L; ++l) v[l] = qs[l][j];
+        lanes[j] = kernels::simd::Batch::load_aligned(v);
+      }
+      const auto batch = kernels::nao_arm_points(side, lanes);
+      for (std::size_t l = 0; l < L; ++l) {
+        const kernels::ArmFrames f = kernels::nao_arm_fk(side, qs[l].data());
+        const auto one = kernels::nao_arm_points(side, qs[l].data());
+        for (int r = 0; r < 3; ++r) {
+          EXPECT_NEAR(one.shoulder[r], f.origin[0][r], 1e-14);
+          EXPECT_NEAR(one.elbow[r], f.origin[2][r], 1e-14);
+          EXPECT_NEAR(one.tip[r], f.tip[r], 1e-14);
+          EXPECT_NEAR(batch.elbow[r].get(l), f.origin[2][r], 1e-12);
+          EXPECT_NEAR(batch.tip[r].get(l), f.tip[r], 1e-12);
+        }
+      }
+    }
+}
+
+TEST(ArmProblemTest, BatchedEdgeCheckEqualsTheScalarOne) {
+  // Every shipped arm scenario: random edges through its joint box, short and long
+  // (1 to 150 steps), the batched check against the scalar reference.
+  for (const char* name : {"p3-toy-1arm", "p3-toy-2arm", "p3-s1-1arm", "p3-s1-2arm", "p3-s2-1arm", "p3-s2-2arm"}) {
+    SCOPED_TRACE(name);
+    const auto any = load_any_scenario(std::string(CARRT_SCENARIO_DIR) + "/" + name + ".json");
+    const ArmScenario& s = std::get<ArmScenario>(any);
+    const ArmCollisionModel model(s.arms, s.obstacles, s.fixed_arms);
+    const std::size_t dim = s.dim();
+    kernels::Rng rng(77);
+    int free = 0, blocked = 0;
+    for (int i = 0; i < 1500; ++i) {
+      std::vector<double> a(dim), b(dim);
+      for (std::size_t arm = 0; arm < s.arms.size(); ++arm) {
+        const auto lim = kernels::nao_arm_limits(s.arms[arm]);
+        for (std::size_t j = 0; j < 5; ++j) {
+          a[arm * 5 + j] = rng.uniform(lim.lo[j], lim.hi[j]);
+          // Mostly short edges near a, as the planners make, some across the box.
+          const double span = i % 4 == 0 ? 1.0 : 0.1;
+          b[arm * 5 + j] = std::clamp(a[arm * 5 + j] + span * rng.uniform(-1.0, 1.0) * (lim.hi[j] - lim.lo[j]),
+                                      lim.lo[j], lim.hi[j]);
+        }
+      }
+      const std::size_t n = 1 + static_cast<std::size_t>(rng.uniform(0.0, 150.0));
+      const bool want = model.motion_free_scalar(a.data(), b.data(), n);
+      ASSERT_EQ(model.motion_free(a.data(), b.data(), n), want) << "edge " << i << ", n = " << n;
+      (want ? free : blocked)++;
+    }
+    EXPECT_GT(free, 100);
+    EXPECT_GT(blocked, 100);
   }
 }
 

@@ -1,7 +1,10 @@
 #include "carrt/engine/arm_problem.hpp"
 
+#include <algorithm>
+
 #include "carrt/engine/errors.hpp"
 #include "carrt/kernels/rng.hpp"
+#include "carrt/kernels/simd.hpp"
 
 namespace carrt {
 namespace {
@@ -77,6 +80,102 @@ std::string ArmCollisionModel::describe(const double* q) const {
     return true;
   });
   return out;
+}
+
+bool ArmCollisionModel::motion_free_scalar(const double* a, const double* b, std::size_t n) const {
+  const std::size_t dim = arms_.size() * kernels::kArmJoints;
+  std::array<double, 2 * kernels::kArmJoints> q{};
+  for (std::size_t k = 1; k < n; ++k) {
+    const double t = static_cast<double>(k) / static_cast<double>(n);
+    for (std::size_t j = 0; j < dim; ++j) q[j] = a[j] + t * (b[j] - a[j]);
+    if (collides(q.data())) return false;
+  }
+  return true;
+}
+
+namespace {
+
+using kernels::simd::Batch;
+using kernels::simd::Mask;
+
+// Axis-aligned bounds of a capsule per lane, grown by its radius and the margin.
+struct LaneBox {
+  Batch lo[3] = {Batch(0.0), Batch(0.0), Batch(0.0)};
+  Batch hi[3] = {Batch(0.0), Batch(0.0), Batch(0.0)};
+};
+
+LaneBox lane_box(const Batch* p, const Batch* q, double grow) {
+  LaneBox b;
+  for (int r = 0; r < 3; ++r) {
+    b.lo[r] = xsimd::min(p[r], q[r]) - Batch(grow);
+    b.hi[r] = xsimd::max(p[r], q[r]) + Batch(grow);
+  }
+  return b;
+}
+
+Mask overlaps(const LaneBox& c, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  Mask m = (c.lo[0] <= Batch(hi[0])) & (Batch(lo[0]) <= c.hi[0]);
+  m = m & (c.lo[1] <= Batch(hi[1])) & (Batch(lo[1]) <= c.hi[1]);
+  return m & (c.lo[2] <= Batch(hi[2])) & (Batch(lo[2]) <= c.hi[2]);
+}
+
+Mask overlaps(const LaneBox& c, const LaneBox& d) {
+  Mask m = (c.lo[0] <= d.hi[0]) & (d.lo[0] <= c.hi[0]);
+  m = m & (c.lo[1] <= d.hi[1]) & (d.lo[1] <= c.hi[1]);
+  return m & (c.lo[2] <= d.hi[2]) & (d.lo[2] <= c.hi[2]);
+}
+
+}  // namespace
+
+bool ArmCollisionModel::motion_free(const double* a, const double* b, std::size_t n) const {
+  constexpr std::size_t kLanes = kernels::simd::kLanes;
+  const std::size_t arms = arms_.size();
+  const std::size_t dim = arms * kernels::kArmJoints;
+  const spatial::Sphere3 h = head();
+  const Eigen::Vector3d head_lo = h.center.array() - h.radius, head_hi = h.center.array() + h.radius;
+  constexpr double kRadius[2] = {kernels::kUpperArmRadius, kernels::kForearmRadius};
+  for (std::size_t k0 = 1; k0 < n; k0 += kLanes) {
+    // Lanes past the last interior point repeat it (their answer is ignored).
+    alignas(64) double tl[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l)
+      tl[l] = static_cast<double>(std::min(k0 + l, n - 1)) / static_cast<double>(n);
+    const Batch t = Batch::load_aligned(tl);
+    std::array<std::array<LaneBox, 2>, 2> caps;
+    for (std::size_t i = 0; i < arms; ++i) {
+      Batch q[kernels::kArmJoints] = {Batch(0.0), Batch(0.0), Batch(0.0), Batch(0.0), Batch(0.0)};
+      for (int j = 0; j < kernels::kArmJoints; ++j) {
+        const std::size_t k = i * kernels::kArmJoints + static_cast<std::size_t>(j);
+        q[j] = Batch(a[k]) + t * Batch(b[k] - a[k]);
+      }
+      const auto pts = kernels::nao_arm_points(arms_[i], q);
+      caps[i][0] = lane_box(pts.shoulder, pts.elbow, kRadius[0] + kBatchMargin);
+      caps[i][1] = lane_box(pts.elbow, pts.tip, kRadius[1] + kBatchMargin);
+    }
+    Mask near(false);
+    for (std::size_t i = 0; i < arms; ++i)
+      for (const auto& c : caps[i]) {
+        for (const auto& box : boxes_) near = near | overlaps(c, box.min, box.max);
+        near = near | overlaps(c, head_lo, head_hi);
+        for (const auto& f : fixed_caps_)
+          near = near | overlaps(c, f.a.cwiseMin(f.b).array() - f.radius, f.a.cwiseMax(f.b).array() + f.radius);
+      }
+    if (arms == 2)
+      for (const auto& c : caps[0])
+        for (const auto& d : caps[1]) near = near | overlaps(c, d);
+    if (!xsimd::any(near)) continue;
+    // The exact test, in order, for the lanes the boxes could not clear: the
+    // configuration is computed exactly as motion_free_scalar computes it.
+    bool bits[kLanes];
+    near.store_unaligned(bits);
+    std::array<double, 2 * kernels::kArmJoints> q{};
+    for (std::size_t l = 0; l < kLanes && k0 + l < n; ++l) {
+      if (!bits[l]) continue;
+      const double tk = static_cast<double>(k0 + l) / static_cast<double>(n);
+      for (std::size_t j = 0; j < dim; ++j) q[j] = a[j] + tk * (b[j] - a[j]);
+      if (collides(q.data())) return false;
+    }
+  }
+  return true;
 }
 
 template <int D, kernels::ArmEnergyModel M>

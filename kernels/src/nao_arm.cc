@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "carrt/kernels/simd.hpp"
+
 namespace carrt::kernels {
 namespace {
 
@@ -20,8 +22,6 @@ constexpr double kCom[kArmJoints][3] = {{-0.00165, 0.02663, 0.00014},
                                         {-0.02744, 0.0, -0.00014},
                                         {0.02556, -0.00281, 0.00076},
                                         {0.03434, 0.00088, 0.00308}};
-
-Eigen::Vector3d local(const double v[3], double ysign) { return {v[0], ysign * v[1], v[2]}; }
 
 // R <- R * Rot(axis, q): a rotation about a frame axis only mixes the other two
 // columns, which is about a third of the flops of a full 3x3 product.
@@ -66,6 +66,39 @@ ArmFrames nao_arm_fk(ArmSide side, const double* q) {
   f.tip = p + apply(col, kHand, ys);
   return f;
 }
+
+template <class T>
+ArmPoints<T> nao_arm_points(ArmSide side, const T* q) {
+  const double ys = side == ArmSide::Right ? 1.0 : -1.0;
+  // col[c][r]: row r of column c of the rotation, as in nao_arm_fk.
+  T col[3][3] = {{T(1.0), T(0.0), T(0.0)}, {T(0.0), T(1.0), T(0.0)}, {T(0.0), T(0.0), T(1.0)}};
+  T p[3] = {T(0.0), T(0.0), T(0.0)};
+  ArmPoints<T> out;
+  auto advance = [&](const double v[3], T* to) {
+    const T v0(v[0]), v1(ys * v[1]), v2(v[2]);
+    for (int r = 0; r < 3; ++r) to[r] = p[r] + (col[0][r] * v0 + col[1][r] * v1 + col[2][r] * v2);
+  };
+  for (int j = 0; j < kArmJoints; ++j) {
+    advance(kOrigin[j], p);
+    if (j == 0)
+      for (int r = 0; r < 3; ++r) out.shoulder[r] = p[r];
+    if (j == 2)
+      for (int r = 0; r < 3; ++r) out.elbow[r] = p[r];
+    T s(0.0), c(0.0);
+    simd::sincos(q[j], s, c);
+    const int u = (kAxis[j] + 1) % 3, v = (kAxis[j] + 2) % 3;
+    for (int r = 0; r < 3; ++r) {
+      const T cu = col[u][r], cv = col[v][r];
+      col[u][r] = c * cu + s * cv;
+      col[v][r] = c * cv - s * cu;
+    }
+  }
+  advance(kHand, out.tip);
+  return out;
+}
+
+template ArmPoints<double> nao_arm_points(ArmSide, const double*);
+template ArmPoints<simd::Batch> nao_arm_points(ArmSide, const simd::Batch*);
 
 Eigen::Matrix<double, kArmJoints, 1> nao_arm_torques(const ArmFrames& f) {
   // tau_j = g * z . (a_j x sum_{i>=j} m_i (c_i - o_j)), with suffix sums of m_i and m_i c_i.

@@ -26,6 +26,16 @@ class ArmCollisionModel {
   bool collides(const double* q) const;
   /// "" when q is free, else what touches what ("right forearm meets obstacle 0").
   std::string describe(const double* q) const;
+  /// True when every configuration a + (k / n)(b - a), k = 1 .. n - 1, is free:
+  /// the interior points of an edge cut into n equal steps. Batched: one point per
+  /// SIMD lane through the arm chain and a bounding-box pass against every shape
+  /// (padded by kBatchMargin, so it never clears a point the exact test would not);
+  /// only the points it cannot clear go through collides(), in order. The same
+  /// answer as motion_free_scalar, which tests check.
+  bool motion_free(const double* a, const double* b, std::size_t n) const;
+  /// The scalar reference: collides() at every interior point, in order.
+  bool motion_free_scalar(const double* a, const double* b, std::size_t n) const;
+  static constexpr double kBatchMargin = 1e-9;  // m; far above the rounding of the batched chain
 
   static spatial::Box3 torso();
   static spatial::Box3 legs();
@@ -94,15 +104,7 @@ struct ArmProblem {
   }
   bool valid(const State& q) const { return within_limits(q) && !collision.collides(q.data()); }
   bool segment_valid(const State& a, const State& b) const {
-    if (!valid(a) || !valid(b)) return false;
-    const auto n = steps(a, b);
-    State q;
-    for (std::size_t k = 1; k < n; ++k) {
-      const double t = static_cast<double>(k) / static_cast<double>(n);
-      for (int j = 0; j < D; ++j) q[j] = a[j] + t * (b[j] - a[j]);
-      if (collision.collides(q.data())) return false;
-    }
-    return true;
+    return valid(a) && valid(b) && collision.motion_free(a.data(), b.data(), steps(a, b));
   }
   /// Equal steps of at most collision_step along a -> b.
   std::size_t steps(const State& a, const State& b) const {

@@ -33,6 +33,17 @@ struct ArmFrames {
 };
 ArmFrames nao_arm_fk(ArmSide side, const double* q);
 
+/// The three points the collision capsules need (shoulder, elbow, hand tip), by
+/// the same chain as nao_arm_fk but generic over T = double or simd::Batch (one
+/// configuration per lane; q[j] holds joint j of every lane): the lanes of a batched
+/// edge check. Agrees with nao_arm_fk to rounding (the batch sincos is not libm's).
+template <class T>
+struct ArmPoints {
+  T shoulder[3], elbow[3], tip[3];
+};
+template <class T>
+ArmPoints<T> nao_arm_points(ArmSide side, const T* q);
+
 /// Static gravity torques tau_j = dV/dq_j in N m at q (positive: gravity pulls
 /// q_j down, so holding the arm costs tau_j of motor torque). O(1), thread-safe.
 Eigen::Matrix<double, kArmJoints, 1> nao_arm_torques(ArmSide side, const double* q);
