@@ -17,18 +17,14 @@
 
 namespace {
 
+using carrt::test::read_text;
+
 namespace fs = std::filesystem;
 using carrt::bench::JobKey;
 using carrt::bench::JobOutput;
 using carrt::bench::kInf;
 using nlohmann::json;
 
-std::string read_text(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::size_t count_lines(const fs::path& f) {
   const std::string t = read_text(f);

@@ -18,6 +18,9 @@
 
 namespace {
 
+using carrt::test::read_text;
+using carrt::test::quoted;
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -26,21 +29,7 @@ struct RunResult {
   std::string output;  // stdout and stderr together
 };
 
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') q += "'\\''";
-    else q += c;
-  }
-  return q + "'";
-}
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 void write_text(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary);

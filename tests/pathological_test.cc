@@ -23,21 +23,13 @@
 
 namespace {
 
+using carrt::test::read_text;
+using carrt::test::quoted;
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // A scenario on [0, size]^2 whose cost map is the CSV "map.csv" written next to it.
 json scenario(double size, std::vector<double> start, std::vector<double> goal, double goal_radius,

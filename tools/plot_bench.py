@@ -34,6 +34,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plot_profile import twin_share_axis  # noqa: E402
+from bench_targets import num, quantile  # noqa: E402  (standard library only)
 
 # One colour per planner, stable across figures (paper: RRT* red, SCERRT* blue,
 # TCERRT* magenta, CARRT*(M) green, CARRT*(W) black).
@@ -55,10 +56,6 @@ def read_rows(dirs):
     if not rows:
         raise SystemExit("plot_bench: no rows")
     return rows
-
-
-def num(s):
-    return float(s) if s not in ("", None) else math.inf
 
 
 def grouped(rows):
@@ -149,21 +146,6 @@ def gap_figure(g, scenarios, out_dir):
     fig.suptitle("median gap to c_ref, interquartile range shaded (unsolved = +inf)")
     fig.tight_layout()
     return save(fig, out_dir, "gap")
-
-
-def quantile(v, q):
-    """numpy's default (linear) quantile, +inf sorting last; v sorted."""
-    if not v:
-        return math.nan
-    h = q * (len(v) - 1)
-    lo = int(math.floor(h))
-    hi = min(lo + 1, len(v) - 1)
-    frac = h - lo
-    if frac == 0 or v[lo] == v[hi]:
-        return v[lo]
-    if not math.isfinite(v[hi]):
-        return math.inf
-    return v[lo] + frac * (v[hi] - v[lo])
 
 
 def tree_figures(g, scenarios, out_dir):
