@@ -38,7 +38,9 @@ ArmCollisionModel::ArmCollisionModel(std::vector<kernels::ArmSide> arms, std::ve
   for (const auto& f : fixed) {
     const auto caps = arm_capsules(f.side, f.q.data());
     for (int c = 0; c < 2; ++c) {
-      fixed_caps_.push_back(caps[static_cast<std::size_t>(c)]);
+      const auto& cap = caps[static_cast<std::size_t>(c)];
+      fixed_caps_.push_back(cap);
+      fixed_bounds_.push_back({cap.a.cwiseMin(cap.b).array() - cap.radius, cap.a.cwiseMax(cap.b).array() + cap.radius});
       fixed_names_.push_back(std::string("fixed ") + side_name(f.side) + " " + kCapsuleName[c]);
     }
   }
@@ -156,8 +158,7 @@ bool ArmCollisionModel::motion_free(const double* a, const double* b, std::size_
       for (const auto& c : caps[i]) {
         for (const auto& box : boxes_) near = near | overlaps(c, box.min, box.max);
         near = near | overlaps(c, head_lo, head_hi);
-        for (const auto& f : fixed_caps_)
-          near = near | overlaps(c, f.a.cwiseMin(f.b).array() - f.radius, f.a.cwiseMax(f.b).array() + f.radius);
+        for (const auto& f : fixed_bounds_) near = near | overlaps(c, f.min, f.max);
       }
     if (arms == 2)
       for (const auto& c : caps[0])

@@ -49,6 +49,7 @@ class ArmCollisionModel {
   std::vector<std::string> box_names_;
   std::vector<spatial::Capsule3> fixed_caps_;
   std::vector<std::string> fixed_names_;
+  std::vector<spatial::Box3> fixed_bounds_;  // fixed_caps_' bounding boxes, grown by their radii (motion_free)
 };
 
 /// The two capsules of an arm at joint angles q: upper arm (shoulder -> elbow), forearm (elbow -> tip).
