@@ -109,7 +109,8 @@ class ExactMotion : public ob::MotionValidator {
 // strictly worse than its solution cost, so such an edge on its best path made it
 // disconnect part of that path, and OMPL 1.5.2 then dereferenced the missing parent
 // in BITstar::bestPathFromGoalToStart (a segfault in about 5-12 % of 0.03 s BIT*
-// runs on the toy valley; cf. ompl/ompl#1317). 1e-9 is far above that rounding and
+// runs on the toy valley, about 0.2 % after this change: 1.5.2 has a second fault
+// there; cf. ompl/ompl#1317). 1e-9 is far above that rounding and
 // far below any cost difference the benchmarks resolve.
 constexpr double kHeuristicShrink = 1.0 - 1e-9;
 
