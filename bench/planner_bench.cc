@@ -2,6 +2,8 @@
 #include <benchmark/benchmark.h>
 
 #include "carrt/engine/api.hpp"
+#include "carrt/engine/plane_problem.hpp"
+#include "carrt/engine/planner.hpp"
 
 namespace {
 
@@ -56,6 +58,27 @@ void BM_Threads_CarrtM(benchmark::State& state) {
 BENCHMARK(BM_Threads_RrtStar)->Args({20000, 0, 1})->Args({20000, 0, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Threads_CarrtW)->Args({20000, 0, 1})->Args({20000, 0, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Threads_CarrtM)->Args({20000, 0, 1})->Args({20000, 0, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// One CE_Extend (waypoint primitives, default N_t = 100, N_iter = 10) across
+// p1-s1, on 1 and 2 workers (Args: threads): the start of a CARRT* solve is
+// mostly these, so their scaling bounds the early speed-up.
+void BM_CeExtend(benchmark::State& state) {
+  carrt::PlannerSettings s;
+  s.time_limit_s = 1e6;
+  s.threads = static_cast<unsigned>(state.range(0));
+  const auto problem = carrt::make_integral_problem(p1_scenario());
+  carrt::Planner planner(problem, carrt::PlannerKind::CarrtW, s);
+  const auto from = problem.start;
+  const auto to = problem.goal_center;
+  std::uint64_t samples = 0;
+  for (auto _ : state) {
+    const auto out = planner.ce_extend(from, to);
+    benchmark::DoNotOptimize(out.cost);
+    samples += s.ce_samples * out.best_by_iteration.size();
+  }
+  state.counters["ce_samples/s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_CeExtend)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

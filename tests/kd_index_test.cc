@@ -156,5 +156,28 @@ TYPED_TEST(PointIndexTest, IsDeterministic) {
   }
 }
 
+// The planner keeps a speculative Near query's distances from the caller-owned
+// scratch (docs/parallel.md), so the scratch must hold (out[i], the exact squared
+// distance) in the order of out, for blocks and tail alike.
+TEST(ForestIndexScratch, HoldsEachResultWithItsSquaredDistance) {
+  kernels::Rng rng(17);
+  std::vector<std::array<double, 2>> pts;
+  for (int i = 0; i < 1500; ++i) pts.push_back({rng.uniform(0, 1), rng.uniform(0, 1)});
+  ForestIndex<2, 16> index(pts);
+  std::vector<std::uint32_t> out;
+  std::vector<detail::Match> scratch;
+  for (std::uint32_t id = 0; id < pts.size(); ++id) {
+    index.insert(id);
+    if (id % 97 != 0) continue;
+    const std::array<double, 2> q{rng.uniform(0, 1), rng.uniform(0, 1)};
+    index.radius(q.data(), 0.2, out, scratch);
+    ASSERT_EQ(scratch.size(), out.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      EXPECT_EQ(scratch[i].first, out[i]);
+      EXPECT_EQ(scratch[i].second, detail::squared_distance<2>(q.data(), pts[out[i]]));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace carrt::spatial

@@ -112,6 +112,7 @@ class Planner {
     // TCERRT*'s trajectory queue), so they grow on the solving thread only.
     parallel_ = workers > 1 && !ce_;
     workers_ = std::vector<PhaseProfiler>(workers);
+    worker_scratch_ = std::vector<Scratch>(parallel_ ? workers : 0);
     round_ = s_.round_samples > 0 ? s_.round_samples : 16 * workers;
     round_now_ = s_.round_samples > 0 ? s_.round_samples : workers;
     if (parallel_) specs_.resize(round_);
@@ -185,6 +186,7 @@ class Planner {
     double total;       // Cost(v) + edge (a lower bound while edge is unknown)
     double rev;         // J(Line(x_new, v)) for direction-dependent costs, kUnknown until computed
     signed char valid;  // -1 unknown, 0 colliding, 1 free
+    double d2 = 0;      // squared distance to x_new (kept from a speculation's Near query)
   };
 
   /// Buffers of one Choose_Parent / rewiring pass (one per speculation slot and one for the commit).
@@ -234,7 +236,6 @@ class Planner {
     std::vector<PointMemo> points;
     std::size_t n_points = 0;
     Profile mark, spent;  // the worker's profile after Nearest; what the rest cost
-    Scratch scratch;
   };
 
   /// The first trace_full_iterations iterations are traced; after that the stride
@@ -314,6 +315,9 @@ class Planner {
     frozen_size_ = tree_.size();
     r_spec_ = radius_for(std::max(static_cast<double>(frozen_size_) + 1.0, 3.0));  // >= every later radius
     t_added_.clear();
+    for (const auto u : changed_log_) cost_changed_[u] = 0;
+    changed_log_.clear();
+    cost_changed_.resize(frozen_size_, 0);
     const std::uint64_t first = stats_.iterations, replayed = stats_replayed_;
     const auto t_begin = Clock::now();
     std::atomic<std::uint64_t> hb{0};
@@ -323,7 +327,7 @@ class Planner {
           tbb::blocked_range<std::size_t>(0, n, 1),
           [&](const auto& r) {
             (void)hb.load(std::memory_order_acquire);
-            for (std::size_t i = r.begin(); i != r.end(); ++i) speculate(specs_[i], first + i);
+            for (std::size_t i = r.begin(); i != r.end(); ++i) speculate(specs_[i], first + i, i == 0);
             hb.fetch_add(1, std::memory_order_acq_rel);
           },
           tbb::simple_partitioner());
@@ -376,15 +380,16 @@ class Planner {
   }
 
   /// A worker's read-only pass over sample `index`: everything iterate() will
-  /// need that depends only on the frozen trees, stored in sp.
-  void speculate(Speculation& sp, std::uint64_t index) {
+  /// need that depends only on the frozen trees, stored in sp. `leads`: the
+  /// round's first sample, whose nearest vertex no earlier commit can change.
+  void speculate(Speculation& sp, std::uint64_t index, bool leads) {
     sp.done = false;
     if (out_of_time()) return;
     sp.slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
     PhaseProfiler& prof = workers_[sp.slot];
     if (s_.trace) prof.set_tracing(trace_this_iteration(index));
     kernels::Rng rng(s_.seed, index);
-    Ctx c{prof, rng, sp.scratch};
+    Ctx c{prof, rng, worker_scratch_[sp.slot]};  // the worker's, warm in its cache
     sp.x_rand = sample(c);
     sp.rng = rng;
     {
@@ -403,6 +408,16 @@ class Planner {
     const State& from = tree_.pos[sp.nearest];
     bool long_ok = false;
     if (carrt() && distance(from, sp.x_rand) > s_.ce_threshold) {
+      if (!leads) {
+        // A CE_Extend behind another sample is thrown away whenever an earlier
+        // commit moves its nearest vertex (likely early on, when every long
+        // extension adds ~10 vertices), and it would run on one worker while the
+        // rest of the round is short. Left to the commit, it always counts and
+        // its evaluation blocks get every worker.
+        if (prof.enabled()) sp.spent = profile_minus(prof.profile, sp.mark);
+        sp.done = true;
+        return;
+      }
       sp.has_ce = true;
       sp.ce = ce_extend(c, from, sp.x_rand);
       if (sp.ce.ok) {
@@ -489,8 +504,12 @@ class Planner {
         auto near_scope = c.prof.scope(Phase::Near);
         index_te_.radius(m.x.data(), r_spec_, c.s.near, c.s.kd);
         c.prof.add_items(Phase::Near, c.s.near.size());
-        for (const auto u : c.s.near)
-          if (m.from_prev || u != m.from) cand.push_back({u, &tree_.pos[u], tree_.cost[u], kUnknown, 0, kUnknown, -1});
+        for (std::size_t i = 0; i < c.s.near.size(); ++i) {
+          const auto u = c.s.near[i];
+          if (!m.from_prev && u == m.from) continue;
+          cand.push_back({u, &tree_.pos[u], tree_.cost[u], kUnknown, 0, kUnknown, -1});
+          cand.back().d2 = c.s.kd[i].second;  // the index's own distance, as Near compares it
+        }
       }
       chosen = choose_parent(c, m.x);
     }
@@ -502,8 +521,10 @@ class Planner {
         prepare_rewire(c, chosen, m.cost, m.x);
       }
     }
-    m.cand = cand;
-    m.order = c.s.order;
+    // The scratch buffers are refilled before their next use: hand them over
+    // instead of copying them.
+    m.cand.swap(cand);
+    m.order.swap(c.s.order);
     return m.ok;
   }
 
@@ -745,13 +766,19 @@ class Planner {
       };
       for (std::size_t i = 1; i < memo->cand.size(); ++i) {
         Candidate cd = memo->cand[i];
-        const double d2 = distance2(x_new, tree_.pos[cd.v]);
+        // x_new is the memo's point, so its distances hold; the frozen costs
+        // still hold unless a commit of this round changed them. Neither read
+        // touches the live arrays, whose lines the speculating worker pulled
+        // into its own cache.
+        const double d2 = cd.d2;
         if (!(d2 < r2)) continue;
         // Equal distances: frozen ids are smaller than this round's.
         while (f < fresh.size() && fresh[f].first < d2) push_fresh();
         cd.p = &tree_.pos[cd.v];
-        cd.cost = tree_.cost[cd.v];
-        same_costs &= cd.cost == memo->cand[i].cost;
+        if (cost_changed_[cd.v]) {
+          cd.cost = tree_.cost[cd.v];
+          same_costs &= cd.cost == memo->cand[i].cost;
+        }
         kept[i] = cand.size();
         cand.push_back(cd);
       }
@@ -858,21 +885,23 @@ class Planner {
   /// Lines 10-23 of Algorithm 3 (into_t) or 5-10 of Algorithm 4.
   void rewire(Ctx& c, std::uint32_t v, std::size_t chosen, bool into_t) {
     const State x_new = tree_.pos[v];
+    const double c_v = tree_.cost[v];  // rewiring below v does not change it
     for (std::size_t i = 0; i < c.s.cand.size(); ++i) {
       if (i == chosen) continue;
       Candidate& cd = c.s.cand[i];
       double e = cd.edge;
+      const double c_u = live_cost(cd);
       if constexpr (!Problem::Objective::kSymmetric) {
         // The heuristic is a lower bound of the edge cost: most near vertices are
         // not dearer than x_new by even that much, and need no exact integration.
-        if (!(tree_.cost[v] + heuristic(x_new, tree_.pos[cd.v]) < tree_.cost[cd.v])) continue;
+        if (!(c_v + heuristic(x_new, tree_.pos[cd.v]) < c_u)) continue;
         if (std::isnan(cd.rev)) {
           auto scope = c.prof.scope(Phase::EdgeCost, 1);
           cd.rev = edge_cost(x_new, tree_.pos[cd.v]);
         }
         e = cd.rev;
       }
-      if (!(tree_.cost[v] + e < tree_.cost[cd.v])) continue;
+      if (!(c_v + e < c_u)) continue;
       if (cd.valid < 0) cd.valid = collision_free(c, x_new, tree_.pos[cd.v]) ? 1 : 0;
       if (!cd.valid) continue;
       if (carrt()) {
@@ -886,6 +915,14 @@ class Planner {
       }
       tree_.reparent(cd.v, v, e, [&](std::uint32_t u) { note_cost(u); });
     }
+  }
+
+  /// Cost(u) of a candidate now. Its cost when the list was built holds unless
+  /// it changed since (a commit of this round rewired it or an ancestor; costs
+  /// of this round's new vertices are always read).
+  double live_cost(const Candidate& cd) const {
+    if (!parallel_ || cd.v >= frozen_size_ || cost_changed_[cd.v]) return tree_.cost[cd.v];
+    return cd.cost;
   }
 
   /// With |V_e| at max_vertices: no new vertex; the vertex nearest to x_rand
@@ -951,6 +988,10 @@ class Planner {
   }
 
   void note_cost(std::uint32_t v) {
+    if (parallel_ && v < frozen_size_ && !cost_changed_[v]) {
+      cost_changed_[v] = 1;
+      changed_log_.push_back(v);
+    }
     if (!tree_.in_goal[v] || !(tree_.cost[v] < best_cost_)) return;
     best_cost_ = tree_.cost[v];
     best_goal_ = v;
@@ -1356,6 +1397,7 @@ class Planner {
   Clock::time_point t0_{}, deadline_{};
   std::atomic<bool> cancel_{false};
   Scratch scratch_;  // the commit's (and the sequential solve's)
+  std::vector<Scratch> worker_scratch_;  // parallel growth: one per arena slot
   PhaseProfiler prof_;  // the solving thread: commits, or everything when sequential
   std::vector<PhaseProfiler> workers_;  // parallel growth: one per arena slot
   std::vector<ProfileSample> samples_;
@@ -1370,6 +1412,8 @@ class Planner {
   std::uint32_t frozen_size_ = 0;          // |V_e| when the round's speculation began
   double r_spec_ = 0;                      // the Near radius the speculation used
   std::vector<std::uint32_t> t_added_;     // vertices that joined T since then
+  std::vector<std::uint8_t> cost_changed_;  // by frozen vertex: its cost changed since then
+  std::vector<std::uint32_t> changed_log_;  // the vertices flagged there
 };
 
 }  // namespace carrt

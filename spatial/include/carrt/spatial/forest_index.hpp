@@ -86,7 +86,8 @@ class ForestIndex {
   void radius(const double* q, double r, std::vector<std::uint32_t>& out) const { radius(q, r, out, matches_); }
 
   /// As radius() above with a caller-owned scratch buffer, so concurrent
-  /// queries (no concurrent insert) are safe.
+  /// queries (no concurrent insert) are safe. On return scratch[i] holds
+  /// (out[i], its squared distance), so a caller can keep the distances.
   void radius(const double* q, double r, std::vector<std::uint32_t>& out, std::vector<detail::Match>& scratch) const {
     scratch.clear();
     detail::RadiusResult rs;
