@@ -78,15 +78,18 @@ def main():
         if os.path.realpath(os.path.dirname(scen)) != ref_dir:
             name = os.path.relpath(scen)
         target = (1 + a.gap) * ref
-        t_med, it_med = {}, {}
-        for t in a.threads:
-            reach, rates = [], []
-            for seed in range(1, a.seeds + 1):
+        reach = {t: [] for t in a.threads}
+        rates = {t: [] for t in a.threads}
+        # Thread counts alternate seed by seed, so a slow spell of a shared
+        # machine hits both sides of the ratio alike.
+        for seed in range(1, a.seeds + 1):
+            for t in a.threads:
                 r = run(a.carrt, scen, a.planner, seed, t, a.budget)
                 hit = [e["t"] for e in r["trace"] if e["cost"] <= target]
-                reach.append(hit[0] if hit else math.inf)
-                rates.append(r["stats"]["iterations"] / r["stats"]["time_s"])
-            t_med[t], it_med[t] = median(reach), statistics.median(rates)
+                reach[t].append(hit[0] if hit else math.inf)
+                rates[t].append(r["stats"]["iterations"] / r["stats"]["time_s"])
+        t_med = {t: median(reach[t]) for t in a.threads}
+        it_med = {t: statistics.median(rates[t]) for t in a.threads}
         t1, tn = t_med[a.threads[0]], t_med[a.threads[-1]]
         ratio = t1 / tn if math.isfinite(t1) and math.isfinite(tn) and tn > 0 else math.nan
         it_ratio = it_med[a.threads[-1]] / it_med[a.threads[0]]
@@ -94,8 +97,8 @@ def main():
             ratios.append(ratio)
         it_ratios.append(it_ratio)
         cells = [f"{t_med[t] * 1e3:.1f} ms" if math.isfinite(t_med[t]) else "not reached" for t in a.threads]
-        rates = [f"{it_med[t] / 1e3:.1f}k" for t in a.threads]
-        print(f"| {name} | {ref:.4f} | " + " | ".join(cells) + f" | {ratio:.2f}x | " + " | ".join(rates) +
+        rate_cells = [f"{it_med[t] / 1e3:.1f}k" for t in a.threads]
+        print(f"| {name} | {ref:.4f} | " + " | ".join(cells) + f" | {ratio:.2f}x | " + " | ".join(rate_cells) +
               f" | {it_ratio:.2f}x |", flush=True)
     if ratios:
         print(f"\nmedian time ratio over scenarios: {statistics.median(ratios):.2f}x; "

@@ -354,12 +354,15 @@ class Planner {
   // (a few atomic operations per task).
 
   /// The next round's size (results do not depend on it): halve it while more
-  /// than a quarter of the speculations are wasted (a small tree, where each
-  /// commit moves many samples' nearest vertex, or long CE extensions), double
-  /// it up to round_ otherwise; and keep one round's speculation below an
-  /// eighth of the time left, so a round cut off by the deadline wastes little.
+  /// than three quarters of the speculations are wasted (a tiny tree, where
+  /// each commit moves most samples' nearest vertex), double it up to round_
+  /// otherwise; and keep one round's speculation below an eighth of the time
+  /// left, so a round cut off by the deadline wastes little. Since CE_Extend is
+  /// only speculated for a round's first sample, a replay costs one standard
+  /// extension on an otherwise idle worker, so rounds shrink late: halving at a
+  /// quarter (as before) cost 8 % of the two-worker time to 5 % (docs/performance.md).
   void adapt_round(std::size_t n, std::uint64_t replayed, double speculated, Clock::time_point now) {
-    if (4 * replayed > n) {
+    if (4 * replayed > 3 * n) {
       round_now_ = std::max<std::size_t>(1, round_now_ / 2);
     } else {
       round_now_ = std::min(round_, 2 * round_now_);
