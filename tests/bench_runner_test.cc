@@ -394,7 +394,13 @@ TEST_F(BenchRun, ArmScenariosRunWithAnUnknownReference) {
       }
     }
   }
-  EXPECT_NE(read_text(dir_ / "arm" / "summary.md").find("p3-toy-1arm (c_ref unknown"), std::string::npos);
+  const std::string md = read_text(dir_ / "arm" / "summary.md");
+  EXPECT_NE(md.find("p3-toy-1arm (c_ref unknown"), std::string::npos);
+  // Its gaps are "n/a", not "unsolved"; the scenario with a c_ref has gaps.
+  const std::string toy1 = md.substr(md.find("## p3-toy-1arm"), md.find("## p3-toy-2arm") - md.find("## p3-toy-1arm"));
+  EXPECT_EQ(toy1.find("unsolved"), std::string::npos) << toy1;
+  EXPECT_NE(toy1.find("| n/a |"), std::string::npos) << toy1;
+  EXPECT_NE(md.find("p3-toy-2arm (c_ref 5)"), std::string::npos) << md;
 }
 
 TEST_F(BenchRun, CliBadSuiteExitsTwoNamingTheField) {

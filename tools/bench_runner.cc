@@ -819,13 +819,19 @@ void write_outputs(const fs::path& out_dir, const json& header, std::vector<JobO
          << (std::isfinite(s.c_ref) ? fmt(s.c_ref, "%.6g") : "unknown")
          << ")\n\n| planner | deadline | solved | cost median [Q1, Q3] | gap median [Q1, Q3] "
             "|\n|---|---|---|---|---|\n";
+      // Without a reference there is no gap (not an unsolved one).
+      const bool known = std::isfinite(s.c_ref);
       for (std::size_t k = i; k < summary.size() && summary[k].scenario == current; ++k) {
         const auto& r = summary[k];
         auto c = [](double v) { return std::isfinite(v) ? fmt(v, "%.6g") : std::string("inf"); };
         md << "| " << r.planner << " | " << fmt(r.deadline, "%g") << " s | " << r.solved << "/"
            << r.runs << " | " << c(r.cost_median) << " [" << c(r.cost_q1) << ", " << c(r.cost_q3)
-           << "] | " << pct(r.gap_median) << " [" << pct(r.gap_q1) << ", " << pct(r.gap_q3)
-           << "] |\n";
+           << "] | ";
+        if (known) {
+          md << pct(r.gap_median) << " [" << pct(r.gap_q1) << ", " << pct(r.gap_q3) << "] |\n";
+        } else {
+          md << "n/a |\n";
+        }
       }
       md << "\n| planner | success (last deadline) | first solution | within 5 % | within 1 % "
             "|\n|---|---|---|---|---|\n";
@@ -838,8 +844,8 @@ void write_outputs(const fs::path& out_dir, const json& header, std::vector<JobO
         md << "| " << r.planner << " | "
            << fmt(100.0 * static_cast<double>(r.solved) / static_cast<double>(r.runs), "%.0f")
            << " % | " << secs(r.t_first, r.n_first, r.runs) << " | "
-           << secs(r.t_5pct, r.n_5pct, r.runs) << " | " << secs(r.t_1pct, r.n_1pct, r.runs)
-           << " |\n";
+           << (known ? secs(r.t_5pct, r.n_5pct, r.runs) : std::string("n/a")) << " | "
+           << (known ? secs(r.t_1pct, r.n_1pct, r.runs) : std::string("n/a")) << " |\n";
       }
     }
   }

@@ -22,6 +22,7 @@ import math
 import os
 import re
 import statistics
+import sys
 from collections import defaultdict
 
 
@@ -44,18 +45,28 @@ def num(s):
     return float(s) if s not in ("", None) else math.inf
 
 
+def read_csv(dirs, name, who):
+    """Every row of DIR/name over the sweep directories (plot_bench.py reads rows.csv with it too)."""
+    rows = []
+    for d in dirs:
+        path = os.path.join(d, name)
+        try:
+            with open(path, newline="") as f:
+                rows.extend(csv.DictReader(f))
+        except OSError as e:
+            raise SystemExit(f"{who}: cannot read {path}: {e}")
+    return rows
+
+
 def load(dirs):
     costs = defaultdict(list)  # (scenario, planner, deadline) -> [cost]
     traces = defaultdict(list)  # (scenario, planner, seed) -> [(t, cost)]
     refs = {}
-    for d in dirs:
-        with open(os.path.join(d, "rows.csv"), newline="") as f:
-            for r in csv.DictReader(f):
-                costs[(r["scenario"], r["planner"], float(r["deadline"]))].append(num(r["cost"]))
-                refs[r["scenario"]] = num(r["c_ref"])
-        with open(os.path.join(d, "traces.csv"), newline="") as f:
-            for r in csv.DictReader(f):
-                traces[(r["scenario"], r["planner"], int(r["seed"]))].append((float(r["t"]), float(r["cost"])))
+    for r in read_csv(dirs, "rows.csv", "bench_targets"):
+        costs[(r["scenario"], r["planner"], float(r["deadline"]))].append(num(r["cost"]))
+        refs[r["scenario"]] = num(r["c_ref"])
+    for r in read_csv(dirs, "traces.csv", "bench_targets"):
+        traces[(r["scenario"], r["planner"], int(r["seed"]))].append((float(r["t"]), float(r["cost"])))
     return costs, traces, refs
 
 
@@ -92,7 +103,11 @@ def main():
     ap.add_argument("--time-file", help="/usr/bin/time -v output of one sweep, with its directory as --sweep")
     ap.add_argument("--sweep", help="the output directory the --time-file belongs to")
     a = ap.parse_args()
-    costs, traces, refs = load(a.dirs)
+    try:
+        costs, traces, refs = load(a.dirs)
+    except SystemExit as e:
+        print(e, file=sys.stderr)
+        return 2
     scenarios = sorted({k[0] for k in costs if k[0] != "toy-valley"})
     planners = sorted({k[1] for k in costs})
 
@@ -184,4 +199,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

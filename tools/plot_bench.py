@@ -12,7 +12,8 @@ figure) and writes:
                           by that deadline, and points with fewer than half of the
                           seeds solved are drawn hollow
   gap.png / gap.svg       the same for the median gap to c_ref, in percent (log
-                          scale), with the interquartile range shaded
+                          scale), with the interquartile range shaded (scenarios
+                          with a c_ref only; none at all: no gap figure)
   fig7.png / fig7.svg     share of long (CE) extensions and tree size against the
                           number of extensions (iterations), CARRT* planners (Fig. 7)
   fig8.png / fig8.svg     time against tree size |V_e| (Fig. 8)
@@ -20,7 +21,6 @@ figure) and writes:
 Needs python3-matplotlib (Debian). Exit code 2 for unreadable or empty input.
 """
 import argparse
-import csv
 import math
 import os
 import statistics
@@ -34,7 +34,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plot_profile import twin_share_axis  # noqa: E402
-from bench_targets import num, quantile  # noqa: E402  (standard library only)
+from bench_targets import num, quantile, read_csv  # noqa: E402  (standard library only)
 
 # One colour per planner, stable across figures (paper: RRT* red, SCERRT* blue,
 # TCERRT* magenta, CARRT*(M) green, CARRT*(W) black).
@@ -44,15 +44,7 @@ COLOURS = {"rrt": "tab:orange", "rrtstar": "tab:red", "scerrt": "tab:blue", "tce
 
 
 def read_rows(dirs):
-    rows = []
-    for d in dirs:
-        path = os.path.join(d, "rows.csv")
-        try:
-            with open(path, newline="") as f:
-                for r in csv.DictReader(f):
-                    rows.append(r)
-        except OSError as e:
-            raise SystemExit(f"plot_bench: cannot read {path}: {e}")
+    rows = read_csv(dirs, "rows.csv", "plot_bench")
     if not rows:
         raise SystemExit("plot_bench: no rows")
     return rows
@@ -121,6 +113,7 @@ def cost_figure(g, scenarios, out_dir):
 def gap_figure(g, scenarios, out_dir):
     fig, axes = panels(len(scenarios))
     for ax, sc in zip(axes, scenarios):
+        series = []
         for planner in sorted(g[sc]):
             ts, med, q1, q3 = [], [], [], []
             for d in sorted(g[sc][planner]):
@@ -131,19 +124,24 @@ def gap_figure(g, scenarios, out_dir):
                 ts.append(d)
                 med.append(100 * m)
                 q1.append(100 * max(quantile(gaps, 0.25), 1e-6))
-                q3.append(100 * min(quantile(gaps, 0.75), 1e6))
-            if not ts:
-                continue
+                q3.append(100 * quantile(gaps, 0.75))
+            if ts:
+                series.append((planner, ts, med, q1, q3))
+        # An unsolved upper quartile (+inf) would stretch the axis over decades
+        # of nothing: its band stops at twice the panel's largest finite value.
+        finite = [v for _, _, med, _, q3 in series for v in med + q3 if math.isfinite(v)]
+        top = 2 * max(finite) if finite else 1.0
+        for planner, ts, med, q1, q3 in series:
             c = COLOURS.get(planner)
             ax.plot(ts, med, color=c, label=planner, lw=1.2)
-            ax.fill_between(ts, q1, q3, color=c, alpha=0.15)
+            ax.fill_between(ts, q1, [min(v, top) for v in q3], color=c, alpha=0.15)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_title(sc)
         ax.set_xlabel("time [s]")
         ax.set_ylabel("gap to c_ref [%]")
     axes[0].legend(fontsize=7)
-    fig.suptitle("median gap to c_ref, interquartile range shaded (unsolved = +inf)")
+    fig.suptitle("median gap to c_ref, interquartile range shaded (unsolved = +inf; such a band stops at the panel top)")
     fig.tight_layout()
     return save(fig, out_dir, "gap")
 
@@ -214,7 +212,12 @@ def main():
         print(f"plot_bench: no rows for scenario(s) {', '.join(missing)}", file=sys.stderr)
         return 2
     os.makedirs(a.out_dir, exist_ok=True)
-    written = cost_figure(g, scenarios, a.out_dir) + gap_figure(g, scenarios, a.out_dir)
+    written = cost_figure(g, scenarios, a.out_dir)
+    # Scenarios without a c_ref (the arms) have no gaps: no empty gap figure.
+    with_gap = [sc for sc in scenarios if any(math.isfinite(num(r["gap"])) for p in g[sc].values()
+                                              for rs in p.values() for r in rs)]
+    if with_gap:
+        written += gap_figure(g, with_gap, a.out_dir)
     written += tree_figures(g, a.tree_scenarios or scenarios[:1], a.out_dir)
     for p in written:
         print(p)
