@@ -36,39 +36,6 @@ PlannerSettings iterations(std::uint64_t n, unsigned threads, std::uint64_t seed
 constexpr PlannerKind kAllPlanners[] = {PlannerKind::Rrt, PlannerKind::RrtStar, PlannerKind::CarrtW,
                                         PlannerKind::CarrtM};
 
-/// T is a subtree of T_e, stored costs are the recomputed parent chains with
-/// exact edges, every edge is valid, no cycles, children lists match parents.
-template <class Problem>
-void expect_tree_invariants(const Problem& p, const TreeArena<2>& t) {
-  ASSERT_GT(t.size(), 1u);
-  EXPECT_EQ(t.parent[0], kNoVertex);
-  EXPECT_TRUE(t.in_t[0]);
-  std::size_t bad = 0;
-  for (std::uint32_t v = 1; v < t.size(); ++v) {
-    const auto par = t.parent[v];
-    ASSERT_LT(par, t.size()) << v;
-    if (t.in_t[v] && !t.in_t[par]) ++bad;
-    const double edge = p.objective.motion_cost(t.pos[par], t.pos[v]).value;
-    if (std::abs(t.edge_cost[v] - edge) > 1e-12 * (1 + edge)) ++bad;
-    if (std::abs(t.cost[v] - (t.cost[par] + edge)) > 1e-9 * (1 + t.cost[v])) ++bad;
-    if (!p.segment_valid(t.pos[par], t.pos[v])) ++bad;
-    std::uint32_t u = v, steps = 0;
-    while (u != 0 && steps <= t.size()) {
-      u = t.parent[u];
-      ++steps;
-    }
-    if (u != 0) ++bad;
-  }
-  EXPECT_EQ(bad, 0u);
-  std::size_t children = 0;
-  for (std::uint32_t v = 0; v < t.size(); ++v)
-    for (auto c = t.first_child[v]; c != kNoVertex; c = t.next_sibling[c]) {
-      EXPECT_EQ(t.parent[c], v);
-      ++children;
-    }
-  EXPECT_EQ(children, t.size() - 1);
-}
-
 template <class Problem>
 void expect_same_trees(const TreeArena<2>& a, const TreeArena<2>& b) {
   ASSERT_EQ(a.size(), b.size());
@@ -102,7 +69,7 @@ TEST_P(ParallelGrowth, KeepsTheInvariantsAndEqualsTheSequentialTrees) {
       settings.round_samples = round;
       Planner two(problem, kind, settings);
       const PlanResult r2 = two.solve();
-      expect_tree_invariants(problem, two.tree());
+      test::expect_tree_invariants(problem, two.tree());
       expect_same_trees<decltype(problem)>(one.tree(), two.tree());
       EXPECT_EQ(r2.stats.iterations, 1200u);
       EXPECT_EQ(r1.path, r2.path);
@@ -271,7 +238,7 @@ TEST(ParallelVertexCap, NeverExceededAndStillConsistent) {
     EXPECT_EQ(r.stats.vertices_te, 600u);
     EXPECT_EQ(two.tree().size(), 600u);
     EXPECT_GT(r.stats.rewire_only_iterations, 1000u);
-    expect_tree_invariants(problem, two.tree());
+    test::expect_tree_invariants(problem, two.tree());
     expect_honest(s, r);
     settings.threads = 1;
     Planner one(problem, kind, settings);

@@ -23,47 +23,6 @@ PlannerSettings iterations(std::uint64_t n, std::uint64_t seed = 1) {
   return s;
 }
 
-template <class Problem>
-void check_tree_invariants(const Problem& p, const TreeArena<2>& t) {
-  ASSERT_GT(t.size(), 100u);
-  std::size_t in_t = 0;
-  for (std::uint32_t v = 0; v < t.size(); ++v) {
-    const auto par = t.parent[v];
-    in_t += t.in_t[v];
-    if (v == 0) {
-      EXPECT_EQ(par, kNoVertex);
-      EXPECT_TRUE(t.in_t[0]);
-      continue;
-    }
-    ASSERT_NE(par, kNoVertex) << v;
-    // T is a subtree of T_e: a vertex of T hangs below a vertex of T.
-    if (t.in_t[v]) {
-      EXPECT_TRUE(t.in_t[par]) << "vertex " << v;
-    }
-    // Stored costs are the recomputed costs of the parent chain.
-    const double edge = p.objective.motion_cost(t.pos[par], t.pos[v]).value;
-    EXPECT_NEAR(t.edge_cost[v], edge, 1e-12 * (1 + edge));
-    EXPECT_NEAR(t.cost[v], t.cost[par] + edge, 1e-9 * (1 + t.cost[v]));
-    EXPECT_TRUE(p.segment_valid(t.pos[par], t.pos[v])) << "edge " << par << " -> " << v;
-    // No cycles: the root is reached within size() steps.
-    std::uint32_t u = v, steps = 0;
-    while (u != 0 && steps <= t.size()) {
-      u = t.parent[u];
-      ++steps;
-    }
-    EXPECT_EQ(u, 0u);
-  }
-  // Children lists agree with the parent array.
-  std::size_t children = 0;
-  for (std::uint32_t v = 0; v < t.size(); ++v)
-    for (auto c = t.first_child[v]; c != kNoVertex; c = t.next_sibling[c]) {
-      EXPECT_EQ(t.parent[c], v);
-      ++children;
-    }
-  EXPECT_EQ(children, t.size() - 1);
-  EXPECT_GT(in_t, 0u);
-}
-
 class TreeInvariants : public ::testing::TestWithParam<std::tuple<PlannerKind, CostType>> {};
 
 TEST_P(TreeInvariants, HoldAfterThousandsOfIterations) {
@@ -72,7 +31,7 @@ TEST_P(TreeInvariants, HoldAfterThousandsOfIterations) {
   auto run = [&](const auto& problem) {
     Planner planner(problem, kind, iterations(3000));
     const PlanResult r = planner.solve();
-    check_tree_invariants(problem, planner.tree());
+    test::expect_tree_invariants(problem, planner.tree(), 101);
     EXPECT_EQ(r.stats.iterations, 3000u);
     EXPECT_EQ(r.stats.vertices_te, planner.tree().size());
     if (kind == PlannerKind::CarrtW || kind == PlannerKind::CarrtM) {

@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -16,8 +18,45 @@
 
 #include "carrt/engine/scenario.hpp"
 #include "carrt/engine/settings.hpp"
+#include "carrt/engine/tree.hpp"
 
 namespace carrt::test {
+
+/// The dual-tree invariants after growth: at least `min_size` vertices, the root
+/// in T, T a subtree of T_e (a vertex of T hangs below a vertex of T), stored
+/// edge costs and costs-to-come equal to the recomputed exact parent chain,
+/// every edge valid, no cycles, children lists matching the parent array.
+/// Violations are counted, so a broken large tree fails with one message.
+template <class Problem>
+void expect_tree_invariants(const Problem& p, const TreeArena<2>& t, std::uint32_t min_size = 2) {
+  ASSERT_GE(t.size(), min_size);
+  EXPECT_EQ(t.parent[0], kNoVertex);
+  EXPECT_TRUE(t.in_t[0]);
+  std::size_t bad = 0;
+  for (std::uint32_t v = 1; v < t.size(); ++v) {
+    const auto par = t.parent[v];
+    ASSERT_LT(par, t.size()) << v;
+    if (t.in_t[v] && !t.in_t[par]) ++bad;
+    const double edge = p.objective.motion_cost(t.pos[par], t.pos[v]).value;
+    if (std::abs(t.edge_cost[v] - edge) > 1e-12 * (1 + edge)) ++bad;
+    if (std::abs(t.cost[v] - (t.cost[par] + edge)) > 1e-9 * (1 + t.cost[v])) ++bad;
+    if (!p.segment_valid(t.pos[par], t.pos[v])) ++bad;
+    std::uint32_t u = v, steps = 0;
+    while (u != 0 && steps <= t.size()) {
+      u = t.parent[u];
+      ++steps;
+    }
+    if (u != 0) ++bad;
+  }
+  EXPECT_EQ(bad, 0u);
+  std::size_t children = 0;
+  for (std::uint32_t v = 0; v < t.size(); ++v)
+    for (auto c = t.first_child[v]; c != kNoVertex; c = t.next_sibling[c]) {
+      EXPECT_EQ(t.parent[c], v);
+      ++children;
+    }
+  EXPECT_EQ(children, t.size() - 1);
+}
 
 /// A fixture with a fresh temporary directory per test (named after the test and
 /// the process), removed afterwards.
