@@ -25,7 +25,6 @@ using carrt::bench::JobOutput;
 using carrt::bench::kInf;
 using nlohmann::json;
 
-
 std::size_t count_lines(const fs::path& f) {
   const std::string t = read_text(f);
   return static_cast<std::size_t>(std::count(t.begin(), t.end(), '\n'));
@@ -397,7 +396,10 @@ TEST_F(BenchRun, ArmScenariosRunWithAnUnknownReference) {
   const std::string md = read_text(dir_ / "arm" / "summary.md");
   EXPECT_NE(md.find("p3-toy-1arm (c_ref unknown"), std::string::npos);
   // Its gaps are "n/a", not "unsolved"; the scenario with a c_ref has gaps.
-  const std::string toy1 = md.substr(md.find("## p3-toy-1arm"), md.find("## p3-toy-2arm") - md.find("## p3-toy-1arm"));
+  const auto toy1_at = md.find("## p3-toy-1arm"), toy2_at = md.find("## p3-toy-2arm");
+  ASSERT_NE(toy1_at, std::string::npos);
+  ASSERT_NE(toy2_at, std::string::npos);
+  const std::string toy1 = md.substr(toy1_at, toy2_at - toy1_at);
   EXPECT_EQ(toy1.find("unsolved"), std::string::npos) << toy1;
   EXPECT_NE(toy1.find("| n/a |"), std::string::npos) << toy1;
   EXPECT_NE(md.find("p3-toy-2arm (c_ref 5)"), std::string::npos) << md;

@@ -29,8 +29,6 @@ struct RunResult {
   std::string output;  // stdout and stderr together
 };
 
-
-
 void write_text(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary);
   out << text;

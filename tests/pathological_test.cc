@@ -29,8 +29,6 @@ using carrt::test::quoted;
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-
-
 // A scenario on [0, size]^2 whose cost map is the CSV "map.csv" written next to it.
 json scenario(double size, std::vector<double> start, std::vector<double> goal, double goal_radius,
               const json& obstacles = json::array()) {

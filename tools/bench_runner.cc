@@ -815,12 +815,11 @@ void write_outputs(const fs::path& out_dir, const json& header, std::vector<JobO
     const auto& s = summary[i];
     if (s.scenario != current) {
       current = s.scenario;
-      md << "\n## " << s.scenario << " (c_ref "
-         << (std::isfinite(s.c_ref) ? fmt(s.c_ref, "%.6g") : "unknown")
-         << ")\n\n| planner | deadline | solved | cost median [Q1, Q3] | gap median [Q1, Q3] "
-            "|\n|---|---|---|---|---|\n";
       // Without a reference there is no gap (not an unsolved one).
       const bool known = std::isfinite(s.c_ref);
+      md << "\n## " << s.scenario << " (c_ref " << (known ? fmt(s.c_ref, "%.6g") : "unknown")
+         << ")\n\n| planner | deadline | solved | cost median [Q1, Q3] | gap median [Q1, Q3] "
+            "|\n|---|---|---|---|---|\n";
       for (std::size_t k = i; k < summary.size() && summary[k].scenario == current; ++k) {
         const auto& r = summary[k];
         auto c = [](double v) { return std::isfinite(v) ? fmt(v, "%.6g") : std::string("inf"); };

@@ -110,23 +110,33 @@ def cost_figure(g, scenarios, out_dir):
     return save(fig, out_dir, "cost")
 
 
+def gap_series(g, sc):
+    """[(planner, deadlines, median, Q1, Q3)] of the gaps in percent, deadlines with a finite median only."""
+    series = []
+    for planner in sorted(g[sc]):
+        ts, med, q1, q3 = [], [], [], []
+        for d in sorted(g[sc][planner]):
+            gaps = sorted(num(r["gap"]) for r in g[sc][planner][d])
+            m = quantile(gaps, 0.5)
+            if not math.isfinite(m) or m <= 0:
+                continue
+            ts.append(d)
+            med.append(100 * m)
+            q1.append(100 * max(quantile(gaps, 0.25), 1e-6))
+            q3.append(100 * quantile(gaps, 0.75))
+        if ts:
+            series.append((planner, ts, med, q1, q3))
+    return series
+
+
 def gap_figure(g, scenarios, out_dir):
-    fig, axes = panels(len(scenarios))
-    for ax, sc in zip(axes, scenarios):
-        series = []
-        for planner in sorted(g[sc]):
-            ts, med, q1, q3 = [], [], [], []
-            for d in sorted(g[sc][planner]):
-                gaps = sorted(num(r["gap"]) for r in g[sc][planner][d])
-                m = quantile(gaps, 0.5)
-                if not math.isfinite(m) or m <= 0:
-                    continue
-                ts.append(d)
-                med.append(100 * m)
-                q1.append(100 * max(quantile(gaps, 0.25), 1e-6))
-                q3.append(100 * quantile(gaps, 0.75))
-            if ts:
-                series.append((planner, ts, med, q1, q3))
+    """One panel per scenario with gaps; none at all (no c_ref, e.g. the arms): no figure."""
+    by_scenario = [(sc, gap_series(g, sc)) for sc in scenarios]
+    by_scenario = [(sc, series) for sc, series in by_scenario if series]
+    if not by_scenario:
+        return []
+    fig, axes = panels(len(by_scenario))
+    for ax, (sc, series) in zip(axes, by_scenario):
         # An unsolved upper quartile (+inf) would stretch the axis over decades
         # of nothing: its band stops at twice the panel's largest finite value.
         finite = [v for _, _, med, _, q3 in series for v in med + q3 if math.isfinite(v)]
@@ -212,12 +222,7 @@ def main():
         print(f"plot_bench: no rows for scenario(s) {', '.join(missing)}", file=sys.stderr)
         return 2
     os.makedirs(a.out_dir, exist_ok=True)
-    written = cost_figure(g, scenarios, a.out_dir)
-    # Scenarios without a c_ref (the arms) have no gaps: no empty gap figure.
-    with_gap = [sc for sc in scenarios if any(math.isfinite(num(r["gap"])) for p in g[sc].values()
-                                              for rs in p.values() for r in rs)]
-    if with_gap:
-        written += gap_figure(g, with_gap, a.out_dir)
+    written = cost_figure(g, scenarios, a.out_dir) + gap_figure(g, scenarios, a.out_dir)
     written += tree_figures(g, a.tree_scenarios or scenarios[:1], a.out_dir)
     for p in written:
         print(p)

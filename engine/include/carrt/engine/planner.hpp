@@ -360,7 +360,7 @@ class Planner {
   /// left, so a round cut off by the deadline wastes little. Since CE_Extend is
   /// only speculated for a round's first sample, a replay costs one standard
   /// extension on an otherwise idle worker, so rounds shrink late: halving at a
-  /// quarter (as before) cost 8 % of the two-worker time to 5 % (docs/performance.md).
+  /// quarter (as before) cost 4-10 % of the two-worker time to 5 % (docs/parallel.md).
   void adapt_round(std::size_t n, std::uint64_t replayed, double speculated, Clock::time_point now) {
     if (4 * replayed > 3 * n) {
       round_now_ = std::max<std::size_t>(1, round_now_ / 2);
@@ -778,10 +778,8 @@ class Planner {
         // Equal distances: frozen ids are smaller than this round's.
         while (f < fresh.size() && fresh[f].first < d2) push_fresh();
         cd.p = &tree_.pos[cd.v];
-        if (cost_changed_[cd.v]) {
-          cd.cost = tree_.cost[cd.v];
-          same_costs &= cd.cost == memo->cand[i].cost;
-        }
+        cd.cost = live_cost(cd);
+        same_costs &= cd.cost == memo->cand[i].cost;
         kept[i] = cand.size();
         cand.push_back(cd);
       }
