@@ -678,18 +678,7 @@ int master(Session& s, const CliOptions& o, const MpiOptions& m,
     if (!looped) mst.dismiss(true);
     throw;
   }
-  if (!r.complete) {
-    std::fprintf(stderr,
-                 "carrt bench: stopped after %zu new jobs; %zu of %zu are in the journal (rerun "
-                 "with --resume)\n",
-                 r.ran, r.skipped + r.ran, r.total);
-    return 3;
-  }
-  std::printf(
-      "carrt bench: %zu jobs (%zu run now, %zu from the journal) on %d MPI ranks in %.1f s; "
-      "results in %s\n",
-      r.total, r.ran, r.skipped, s.size(), r.wall_s, ro.out_dir.c_str());
-  return 0;
+  return report_end(r, ro.out_dir, " on " + std::to_string(s.size()) + " MPI ranks");
 }
 
 }  // namespace

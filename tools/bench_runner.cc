@@ -1235,7 +1235,10 @@ int run_cli(const CliOptions& o, const std::vector<Backend>& backends) {
   const Suite suite = suite_from_cli(o, backends);
   RunOptions ro = o.run;
   ro.progress = !o.no_progress;
-  const RunReport r = run_suite(suite, ro, backends);
+  return report_end(run_suite(suite, ro, backends), ro.out_dir, "");
+}
+
+int report_end(const RunReport& r, const std::filesystem::path& out_dir, const std::string& where) {
   if (!r.complete) {
     std::fprintf(stderr,
                  "carrt bench: stopped after %zu new jobs; %zu of %zu are in the journal (rerun "
@@ -1243,9 +1246,8 @@ int run_cli(const CliOptions& o, const std::vector<Backend>& backends) {
                  r.ran, r.skipped + r.ran, r.total);
     return 3;
   }
-  std::printf(
-      "carrt bench: %zu jobs (%zu run now, %zu from the journal) in %.1f s; results in %s\n",
-      r.total, r.ran, r.skipped, r.wall_s, ro.out_dir.c_str());
+  std::printf("carrt bench: %zu jobs (%zu run now, %zu from the journal)%s in %.1f s; results in %s\n",
+              r.total, r.ran, r.skipped, where.c_str(), r.wall_s, out_dir.c_str());
   return 0;
 }
 

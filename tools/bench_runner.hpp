@@ -302,6 +302,10 @@ void add_cli_options(CLI::App& sub, CliOptions& o);
 Suite suite_from_cli(const CliOptions& o, const std::vector<Backend>& backends);
 /// Runs `carrt bench`: 0 done, 3 stopped early (--stop-after). Throws InputError.
 int run_cli(const CliOptions& o, const std::vector<Backend>& backends);
+/// The end-of-sweep report shared by the local and the MPI runs: a line on stdout
+/// and 0 when complete, the --resume hint on stderr and 3 when stopped early.
+/// `where` follows the job counts ("" or " on 4 MPI ranks").
+int report_end(const RunReport& r, const std::filesystem::path& out_dir, const std::string& where);
 
 /// The preset suites over scenario_dir (the source tree's scenarios/ by default).
 Suite quick_suite(const std::filesystem::path& scenario_dir);
