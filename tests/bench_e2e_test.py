@@ -157,6 +157,24 @@ def quick_like(a):
         print(f"{stats}: 2 experiments, 12 runs, {n_prog} progress samples")
     else:
         print("ompl_benchmark_statistics not installed (apt-get install ompl-demos): checked with the built-in reader")
+    # tools/bench_targets.py's gap and time tables (standard library only).
+    p = subprocess.run([sys.executable, os.path.join(a.source_dir, "tools/bench_targets.py"), out,
+                        "--gaps", "200", "--time-to", "5"], capture_output=True, text=True)
+    if p.returncode != 0:
+        fail(f"bench_targets.py exited {p.returncode}: {p.stderr}")
+    gap_part = p.stdout.split("### Median gap to c_ref at 200 s")[-1].split("###")[0]
+    header = next((ln for ln in gap_part.splitlines() if ln.startswith("| scenario |")), None)
+    line = next((ln for ln in gap_part.splitlines() if ln.startswith("| p1o-s2 |")), None)
+    if header is None or line is None or "### Median time to within 5 % of c_ref" not in p.stdout:
+        fail(f"bench_targets.py output lacks its tables: {p.stdout}")
+    col = [c.strip() for c in header.strip("|").split("|")].index("rrtstar")
+    cell = [c.strip().strip("*") for c in line.strip("|").split("|")][col]
+    costs = sorted(float(r["cost"]) for r in rows
+                   if r["scenario"] == "p1o-s2" and r["planner"] == "rrtstar" and float(r["deadline"]) == 200.0)
+    ref = float(cache["p1o-s2"]["c_ref"])
+    want = f"{100 * ((costs[0] + costs[1]) / 2 - ref) / ref:.2f} %"
+    if cell != want:
+        fail(f"bench_targets.py: rrtstar's median gap on p1o-s2 at 200 s is {cell}, rows give {want}")
     # Figures, when matplotlib is there.
     try:
         import matplotlib  # noqa: F401

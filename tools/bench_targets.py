@@ -12,7 +12,11 @@ only) and prints Markdown tables:
   3. the toy valley: RRT's median cost over CARRT*'s, and RRT*'s median time to
      within 5 % of c_ref over CARRT*'s;
   4. with --time-file (the output of /usr/bin/time -v of a sweep): its wall time
-     against (sum of the budgets) / cores + 5 %.
+     against (sum of the budgets) / cores + 5 %;
+  5. with --gaps D [D ...]: the median gap to c_ref of every planner at each
+     deadline D, the lowest per scenario in bold;
+  6. with --time-to P [P ...]: every planner's median time to within P % of
+     c_ref (from the anytime traces; never reached counts as +inf).
 Medians count unsolved runs as +inf.
 """
 import argparse
@@ -96,12 +100,61 @@ def time_to(trace, target):
     return math.inf
 
 
+def gap_table(costs, refs, scenarios, planners, d):
+    """Every planner's median gap at deadline d; the lowest median per scenario in bold."""
+    have = [p for p in planners if any((s, p, d) in costs for s in scenarios)]
+    print(f"### Median gap to c_ref at {d:g} s\n")
+    print("| scenario | " + " | ".join(have) + " |")
+    print("|---|" + "---|" * len(have))
+    lowest = defaultdict(int)
+    for s in scenarios:
+        meds = {p: med(costs, s, p, d) for p in have}
+        finite = [m for m in meds.values() if m is not None and math.isfinite(m)]
+        best = min(finite) if finite else None
+        cells = []
+        for p in have:
+            cell = fmt_gap(meds[p], refs[s])
+            if best is not None and meds[p] == best:
+                cell = f"**{cell}**"
+                lowest[p] += 1
+            cells.append(cell)
+        print(f"| {s} | " + " | ".join(cells) + " |")
+    print("\nlowest median (ties count for each): " +
+          ", ".join(f"{p} {lowest[p]}" for p in have) + f" of {len(scenarios)}\n")
+
+
+def time_table(traces, refs, scenarios, planners, pct):
+    """Every planner's median time to within pct % of c_ref; the shortest per scenario in bold."""
+    print(f"### Median time to within {pct:g} % of c_ref\n")
+    print("| scenario | " + " | ".join(planners) + " |")
+    print("|---|" + "---|" * len(planners))
+    for s in scenarios:
+        meds = {}
+        for p in planners:
+            seeds = sorted({k[2] for k in traces if k[0] == s and k[1] == p})
+            meds[p] = quantile([time_to(traces[(s, p, sd)], (1 + pct / 100) * refs[s]) for sd in seeds], 0.5) \
+                if seeds else None
+        finite = [m for m in meds.values() if m is not None and math.isfinite(m)]
+        best = min(finite) if finite else None
+        cells = []
+        for p in planners:
+            m = meds[p]
+            cell = "—" if m is None else ("not reached" if not math.isfinite(m) else f"{m:.3g} s")
+            cells.append(f"**{cell}**" if best is not None and m == best else cell)
+        print(f"| {s} | " + " | ".join(cells) + " |")
+    print()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("dirs", nargs="+")
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--time-file", help="/usr/bin/time -v output of one sweep, with its directory as --sweep")
     ap.add_argument("--sweep", help="the output directory the --time-file belongs to")
+    ap.add_argument("--gaps", nargs="*", type=float, default=[], metavar="D",
+                    help="also print every planner's median gap at these deadlines")
+    ap.add_argument("--time-to", nargs="*", type=float, default=[], metavar="P",
+                    help="also print every planner's median time to within P %% of c_ref")
     a = ap.parse_args()
     try:
         costs, traces, refs = load(a.dirs)
@@ -179,6 +232,11 @@ def main():
         if rrt is not None and "rrtstar" in t5:
             print(f"\nRRT median cost {rrt:.4f}; RRT* median cost {med(costs, s, 'rrtstar', last):.4f}, "
                   f"median time to 5 %: {t5['rrtstar']:.3g} s. Paper: 17× and 5×.\n")
+
+    for d in a.gaps:
+        gap_table(costs, refs, scenarios, planners, d)
+    for pct in a.time_to:
+        time_table(traces, refs, scenarios, planners, pct)
 
     if a.time_file:
         text = open(a.time_file).read()
