@@ -100,6 +100,16 @@ def time_to(trace, target):
     return math.inf
 
 
+def print_row(s, cols, meds, fmt):
+    """One Markdown row of per-planner medians, the lowest finite one(s) in bold; returns those planners."""
+    finite = [m for m in meds.values() if m is not None and math.isfinite(m)]
+    best = min(finite) if finite else None
+    lowest = [p for p in cols if best is not None and meds[p] == best]
+    cells = [f"**{fmt(meds[p])}**" if p in lowest else fmt(meds[p]) for p in cols]
+    print(f"| {s} | " + " | ".join(cells) + " |")
+    return lowest
+
+
 def gap_table(costs, refs, scenarios, planners, d):
     """Every planner's median gap at deadline d; the lowest median per scenario in bold."""
     have = [p for p in planners if any((s, p, d) in costs for s in scenarios)]
@@ -108,40 +118,29 @@ def gap_table(costs, refs, scenarios, planners, d):
     print("|---|" + "---|" * len(have))
     lowest = defaultdict(int)
     for s in scenarios:
-        meds = {p: med(costs, s, p, d) for p in have}
-        finite = [m for m in meds.values() if m is not None and math.isfinite(m)]
-        best = min(finite) if finite else None
-        cells = []
-        for p in have:
-            cell = fmt_gap(meds[p], refs[s])
-            if best is not None and meds[p] == best:
-                cell = f"**{cell}**"
-                lowest[p] += 1
-            cells.append(cell)
-        print(f"| {s} | " + " | ".join(cells) + " |")
+        for p in print_row(s, have, {p: med(costs, s, p, d) for p in have}, lambda m: fmt_gap(m, refs[s])):
+            lowest[p] += 1
     print("\nlowest median (ties count for each): " +
           ", ".join(f"{p} {lowest[p]}" for p in have) + f" of {len(scenarios)}\n")
 
 
 def time_table(traces, refs, scenarios, planners, pct):
     """Every planner's median time to within pct % of c_ref; the shortest per scenario in bold."""
+    seeds = defaultdict(list)  # (scenario, planner) -> seeds with a trace
+    for s, p, sd in traces:
+        seeds[(s, p)].append(sd)
+
+    def fmt(m):
+        return "—" if m is None else ("not reached" if not math.isfinite(m) else f"{m:.3g} s")
+
     print(f"### Median time to within {pct:g} % of c_ref\n")
     print("| scenario | " + " | ".join(planners) + " |")
     print("|---|" + "---|" * len(planners))
     for s in scenarios:
-        meds = {}
-        for p in planners:
-            seeds = sorted({k[2] for k in traces if k[0] == s and k[1] == p})
-            meds[p] = quantile([time_to(traces[(s, p, sd)], (1 + pct / 100) * refs[s]) for sd in seeds], 0.5) \
-                if seeds else None
-        finite = [m for m in meds.values() if m is not None and math.isfinite(m)]
-        best = min(finite) if finite else None
-        cells = []
-        for p in planners:
-            m = meds[p]
-            cell = "—" if m is None else ("not reached" if not math.isfinite(m) else f"{m:.3g} s")
-            cells.append(f"**{cell}**" if best is not None and m == best else cell)
-        print(f"| {s} | " + " | ".join(cells) + " |")
+        target = (1 + pct / 100) * refs[s]
+        meds = {p: quantile([time_to(traces[(s, p, sd)], target) for sd in seeds[(s, p)]], 0.5)
+                if seeds[(s, p)] else None for p in planners}
+        print_row(s, planners, meds, fmt)
     print()
 
 
