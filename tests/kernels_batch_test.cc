@@ -1,8 +1,11 @@
 // Every batched kernel against its scalar reference, with fixed seeds.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "carrt/kernels/polyline_batch.hpp"
 #include "carrt/kernels/rng.hpp"
@@ -84,6 +87,22 @@ double integral_step_ref(const IntegralStepCost& m, double x0, double y0, double
 }
 double work_step_ref(const WorkStepCost& m, double x0, double y0, double x1, double y1) {
   return mechanical_work_step(m.params, std::hypot(x1 - x0, y1 - y0), m.height->sample(x1, y1) - m.height->sample(x0, y0));
+}
+
+// simd::gather uses the hardware gather on AVX2 / AVX-512 (intrinsics, not
+// xsimd's generic path): every lane must load exactly its own element.
+TEST(SimdGather, LoadsEachLanesElement) {
+  std::vector<double> v(4096);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = 0.25 * static_cast<double>(i) - 7.0;
+  Rng rng(17, 0);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::array<std::int64_t, simd::kLanes> idx{};
+    for (auto& i : idx) i = static_cast<std::int64_t>(rng.uniform() * static_cast<double>(v.size() - 1));
+    const simd::Batch b = simd::gather(v.data(), simd::Index::load_unaligned(idx.data()));
+    std::array<double, simd::kLanes> out{};
+    simd::store(b, out.data());
+    for (std::size_t l = 0; l < simd::kLanes; ++l) ASSERT_EQ(out[l], v[static_cast<std::size_t>(idx[l])]) << "lane " << l;
+  }
 }
 
 TEST(RolloutBatch, IntegralMatchesScalarReference) {

@@ -39,7 +39,20 @@ inline Batch vmax(const Batch& a, const Batch& b) { return xsimd::max(a, b); }
 inline Batch vfloor(const Batch& a) { return xsimd::floor(a); }
 inline Batch vsqrt(const Batch& a) { return xsimd::sqrt(a); }
 inline Index to_index(const Batch& a) { return xsimd::to_int(a); }
-inline Batch gather(const double* p, const Index& i) { return Batch::gather(p, i); }
+/// Hardware gathers where the batch is AVX-512 or AVX2 wide: xsimd 8.1's
+/// Batch::gather names its kernel with explicit template arguments that the
+/// AVX-512F/AVX2 overloads cannot take, so it always picks the generic path
+/// (eight scalar loads and lane inserts), which measured ~40 % of a CE
+/// evaluation on AVX-512. Same values, loaded by one instruction (the masked
+/// form, all lanes on: GCC 12 warns that the plain one reads an undefined source).
+inline Batch gather(const double* p, const Index& i) {
+#if XSIMD_WITH_AVX512F
+  if constexpr (kLanes == 8) return Batch(_mm512_mask_i64gather_pd(_mm512_setzero_pd(), 0xFF, i, p, sizeof(double)));
+#elif XSIMD_WITH_AVX2
+  if constexpr (kLanes == 4) return Batch(_mm256_mask_i64gather_pd(_mm256_setzero_pd(), p, i, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), sizeof(double)));
+#endif
+  return Batch::gather(p, i);
+}
 inline bool any(const Mask& m) { return xsimd::any(m); }
 inline void sincos(const Batch& a, Batch& s, Batch& c) {
   const auto sc = xsimd::sincos(a);
