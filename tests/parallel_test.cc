@@ -118,6 +118,20 @@ TEST(ParallelDeterminism, SameSeedSamePathForAnyThreadCountAndRoundSize) {
   }
 }
 
+// Started worker threads (the CLI's carrt::WorkerThreads) change when the
+// runtime starts, never a result; one thread or several, before or during plans.
+TEST(ParallelDeterminism, StartedWorkerThreadsChangeNoResult) {
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  const auto base = plan(s, PlannerKind::CarrtW, iterations(300, 1, 4));
+  ASSERT_TRUE(base.solved);
+  for (const unsigned started : {1u, 2u, 0u}) {
+    const WorkerThreads workers(started);
+    const auto r = plan(s, PlannerKind::CarrtW, iterations(300, 2, 4));
+    EXPECT_EQ(r.path, base.path) << "started " << started;
+    EXPECT_EQ(r.cost, base.cost) << "started " << started;
+  }
+}
+
 // A reader polls best() on another thread during a two-worker solve: every
 // snapshot is a valid path whose stored cost is its exact cost, costs never go
 // up, and the last snapshot is the result.

@@ -125,6 +125,10 @@ void print_table(const carrt::PlanResult& r, double budget) {
 
 int run_plan(const PlanOptions& o) {
   if (!(o.time > 0) || !std::isfinite(o.time)) throw carrt::InputError("--time: must be > 0 seconds");
+  // The task runtime's one-time start belongs to the process, not to the solve:
+  // started before the scenario is read, it stays out of the budget, as in an
+  // application that plans repeatedly (docs/parallel.md).
+  const carrt::WorkerThreads workers(o.threads);
   const carrt::Scenario scenario = carrt::load_any_scenario(o.scenario);  // a plane or arm scenario
   const std::string& scenario_name = carrt::scenario_name(scenario);
   const carrt::PlannerKind kind = carrt::parse_planner_kind(o.planner);

@@ -1,5 +1,8 @@
 #include "carrt/engine/api.hpp"
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <chrono>
 #include <cmath>
 
@@ -13,6 +16,21 @@
 namespace carrt {
 
 const char* version() { return CARRT_VERSION; }
+
+struct WorkerThreads::Impl {
+  tbb::task_arena arena;
+};
+
+WorkerThreads::WorkerThreads(unsigned threads) {
+  if (threads == 1) return;
+  impl_ = std::make_unique<Impl>();
+  impl_->arena.initialize(threads == 0 ? tbb::task_arena::automatic : static_cast<int>(threads));
+  // initialize() starts the runtime; a parallel loop of one task per slot makes
+  // it start the worker threads too (otherwise that waits for the first plan).
+  const int n = impl_->arena.max_concurrency();
+  impl_->arena.execute([n] { tbb::parallel_for(0, n, [](int) {}, tbb::simple_partitioner()); });
+}
+WorkerThreads::~WorkerThreads() = default;
 
 PlanResult plan(const PlaneScenario& scenario, PlannerKind kind, const PlannerSettings& settings) {
   const auto started = std::chrono::steady_clock::now();  // the budget covers the set-up too

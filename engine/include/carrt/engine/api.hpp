@@ -98,6 +98,27 @@ class Solver {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Starts the task runtime's worker threads for `threads` workers (0 = all
+/// cores) and keeps them started while it lives. oneTBB starts its runtime on
+/// first use, once per process (2-3 ms on Debian 12's oneTBB 2021.8, measured in
+/// docs/performance.md); without this object the first plan() or Solver with
+/// threads != 1 pays that inside its budget. An application that plans
+/// repeatedly pays it once either way; a one-off plan (the CLI) creates one before
+/// loading its scenario. Nothing to do for threads == 1 (no runtime is used).
+/// Threading: create and destroy on one thread; plans on any threads meanwhile.
+class WorkerThreads {
+ public:
+  explicit WorkerThreads(unsigned threads);
+  ~WorkerThreads();
+  WorkerThreads(const WorkerThreads&) = delete;
+  WorkerThreads& operator=(const WorkerThreads&) = delete;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Library version, "MAJOR.MINOR.PATCH" (project(carrt VERSION ...) in the top
 /// CMakeLists.txt, the same as the CMake package's carrt_VERSION). Static storage;
 /// thread-safe.
