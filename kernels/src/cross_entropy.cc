@@ -22,22 +22,29 @@ std::vector<std::size_t> select_smallest(const std::vector<double>& scores, std:
 }
 
 void refit_gaussians(const std::vector<const double*>& elites, double min_var, GaussianPrimitives& g) {
+  // In place and without temporaries: this runs between two parallel CE
+  // evaluations while the other workers wait, once per CE iteration.
   const auto n = static_cast<double>(elites.size());
   std::size_t off = 0;
   for (std::size_t j = 0; j < g.mean.size(); ++j) {
     const auto k = g.mean[j].size();
-    Eigen::VectorXd mu = Eigen::VectorXd::Zero(k);
-    for (const double* e : elites) mu += Eigen::Map<const Eigen::VectorXd>(e + off, k);
-    mu /= n;
-    Eigen::MatrixXd s = Eigen::MatrixXd::Zero(k, k);
-    for (const double* e : elites) {
-      const Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(e + off, k) - mu;
-      s += d * d.transpose();
+    Eigen::VectorXd& mu = g.mean[j];
+    Eigen::MatrixXd& s = g.cov[j];
+    s.resize(k, k);
+    for (Eigen::Index a = 0; a < k; ++a) {
+      double sum = 0;
+      for (const double* e : elites) sum += e[off + static_cast<std::size_t>(a)];
+      mu[a] = sum / n;
     }
-    s /= n;
-    s.diagonal().array() += min_var;
-    g.mean[j] = mu;
-    g.cov[j] = s;
+    for (Eigen::Index a = 0; a < k; ++a) {
+      for (Eigen::Index b = 0; b <= a; ++b) {
+        double sum = 0;
+        for (const double* e : elites)
+          sum += (e[off + static_cast<std::size_t>(a)] - mu[a]) * (e[off + static_cast<std::size_t>(b)] - mu[b]);
+        s(a, b) = s(b, a) = sum / n;
+      }
+      s(a, a) += min_var;
+    }
     off += static_cast<std::size_t>(k);
   }
 }
@@ -64,12 +71,22 @@ std::vector<Eigen::MatrixXd> cholesky_factors(const GaussianPrimitives& g) {
 
 void sample_gaussians(const GaussianPrimitives& g, const std::vector<Eigen::MatrixXd>& chol,
                       Rng& rng, double* out) {
+  // mean + L z with L lower triangular; no temporaries (this runs for every CE
+  // sample, inside the parallel evaluation).
+  constexpr Eigen::Index kStack = 16;
   std::size_t off = 0;
   for (std::size_t j = 0; j < g.mean.size(); ++j) {
     const auto k = g.mean[j].size();
-    Eigen::VectorXd z(k);
+    double stack[kStack];
+    std::vector<double> heap(k > kStack ? static_cast<std::size_t>(k) : 0);
+    double* z = k > kStack ? heap.data() : stack;
     for (Eigen::Index i = 0; i < k; ++i) z[i] = rng.normal();
-    Eigen::Map<Eigen::VectorXd>(out + off, k) = g.mean[j] + chol[j] * z;
+    const Eigen::MatrixXd& l = chol[j];
+    for (Eigen::Index r = 0; r < k; ++r) {
+      double lz = 0;
+      for (Eigen::Index c = 0; c <= r; ++c) lz += l(r, c) * z[c];
+      out[off + static_cast<std::size_t>(r)] = g.mean[j][r] + lz;
+    }
     off += static_cast<std::size_t>(k);
   }
 }
