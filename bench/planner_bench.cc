@@ -59,6 +59,29 @@ BENCHMARK(BM_Threads_RrtStar)->Args({20000, 0, 1})->Args({20000, 0, 2})->UseReal
 BENCHMARK(BM_Threads_CarrtW)->Args({20000, 0, 1})->Args({20000, 0, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Threads_CarrtM)->Args({20000, 0, 1})->Args({20000, 0, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 
+// The CE-heavy start of a CARRT* solve, where its time to 5 % of c_ref falls
+// (50-1 700 iterations on the shipped P1 scenarios): the first `iterations`
+// iterations of seeds 1-8 on p1-s1, on 1 and 2 workers (Args: iterations,
+// threads). Wall-clock time; the ratio of the two rows is the early speed-up.
+void BM_Start_CarrtW(benchmark::State& state) {
+  carrt::PlannerSettings s;
+  s.time_limit_s = 1e6;
+  s.max_iterations = static_cast<std::uint64_t>(state.range(0));
+  s.threads = static_cast<unsigned>(state.range(1));
+  const carrt::WorkerThreads workers(s.threads);  // the runtime's start is not the solve's
+  std::uint64_t iterations = 0;
+  for (auto _ : state) {
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      s.seed = seed;
+      const carrt::PlanResult r = carrt::plan(p1_scenario(), carrt::PlannerKind::CarrtW, s);
+      benchmark::DoNotOptimize(r.cost);
+      iterations += r.stats.iterations;
+    }
+  }
+  state.counters["iterations/s"] = benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Start_CarrtW)->Args({300, 1})->Args({300, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
+
 // One CE_Extend (waypoint primitives, default N_t = 100, N_iter = 10) across
 // p1-s1, on 1 and 2 workers (Args: threads): the start of a CARRT* solve is
 // mostly these, so their scaling bounds the early speed-up.
