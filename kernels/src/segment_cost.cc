@@ -30,7 +30,7 @@ AxisPiece axis_piece(double a, double d, double tm, double lo, double inv_h, std
 
 double line_integral_exact(const Grid2& map, const double a[2], const double b[2]) {
   const double dx = b[0] - a[0], dy = b[1] - a[1];
-  const double length = std::hypot(dx, dy);
+  const double length = planar_length(dx, dy);
   if (length == 0.0) return 0.0;
   const double inv_hx = static_cast<double>(map.cols - 1) / (map.xmax - map.xmin);
   const double inv_hy = static_cast<double>(map.rows - 1) / (map.ymax - map.ymin);
@@ -74,7 +74,7 @@ void line_integral_exact_batch(const Grid2& map, const double* ax, const double*
       a1[l] = ay[i];
       d0[l] = bx[i] - ax[i];
       d1[l] = by[i] - ay[i];
-      len[l] = std::hypot(d0[l], d1[l]);
+      len[l] = planar_length(d0[l], d1[l]);
       const detail::AxisCrossings cx(ax[i], bx[i], map.xmin, map.hx(), map.cols);
       const detail::AxisCrossings cy(ay[i], by[i], map.ymin, map.hy(), map.rows);
       xn[l] = cx.t_next;
@@ -140,7 +140,7 @@ void line_integral_exact_batch(const Grid2& map, const double* ax, const double*
 double line_integral_midpoint(const Grid2& map, const double a[2], const double b[2],
                               std::size_t steps) {
   const double dx = b[0] - a[0], dy = b[1] - a[1];
-  const double length = std::hypot(dx, dy);
+  const double length = planar_length(dx, dy);
   double sum = 0.0;
   for (std::size_t k = 0; k < steps; ++k) {
     const double t = (static_cast<double>(k) + 0.5) / static_cast<double>(steps);
@@ -152,7 +152,7 @@ double line_integral_midpoint(const Grid2& map, const double a[2], const double 
 double mechanical_work_segment(const Grid2& height, const MechanicalWorkParams& p,
                                const double a[2], const double b[2]) {
   const double dx = b[0] - a[0], dy = b[1] - a[1];
-  const double length = std::hypot(dx, dy);
+  const double length = planar_length(dx, dy);
   if (length == 0.0) return 0.0;
   double h_prev = height.sample(a[0], a[1]);
   double sum = 0.0;

@@ -28,10 +28,10 @@ struct IntegralObjective : AdditiveCost {
 
   Cost motion_cost(const Point2& a, const Point2& b) const {
     return {kernels::line_integral_exact(*map, a.data(), b.data()) +
-            epsilon * std::hypot(b[0] - a[0], b[1] - a[1])};
+            epsilon * kernels::planar_length(b[0] - a[0], b[1] - a[1])};
   }
   Cost heuristic(const Point2& a, const Point2& b) const {
-    return {(min_cost + epsilon) * std::hypot(b[0] - a[0], b[1] - a[1])};
+    return {(min_cost + epsilon) * kernels::planar_length(b[0] - a[0], b[1] - a[1])};
   }
   /// Exact costs of the segments from[i] -> to, several per SIMD batch.
   void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to, double* out) const {
@@ -46,12 +46,12 @@ struct IntegralObjective : AdditiveCost {
         ay[i] = (*from[base + i])[1];
       }
       kernels::line_integral_exact_batch(*map, ax.data(), ay.data(), bx.data(), by.data(), c, out + base);
-      for (std::size_t i = 0; i < c; ++i) out[base + i] += epsilon * std::hypot(to[0] - ax[i], to[1] - ay[i]);
+      for (std::size_t i = 0; i < c; ++i) out[base + i] += epsilon * kernels::planar_length(to[0] - ax[i], to[1] - ay[i]);
     }
   }
   /// Cost of one rollout step (trapezoid rule), used only to rank CE samples.
   double step_cost(double x0, double y0, double x1, double y1) const {
-    const double ds = std::hypot(x1 - x0, y1 - y0);
+    const double ds = kernels::planar_length(x1 - x0, y1 - y0);
     return (0.5 * (map->sample(x0, y0) + map->sample(x1, y1)) + epsilon) * ds;
   }
   kernels::IntegralStepCost rollout_model() const { return {map.get(), epsilon}; }
@@ -72,13 +72,13 @@ struct MechanicalWorkObjective : AdditiveCost {
     return {kernels::mechanical_work_segment(*height, params, a.data(), b.data())};
   }
   Cost heuristic(const Point2& a, const Point2& b) const {
-    return {params.epsilon * std::hypot(b[0] - a[0], b[1] - a[1])};
+    return {params.epsilon * kernels::planar_length(b[0] - a[0], b[1] - a[1])};
   }
   void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to, double* out) const {
     for (std::size_t i = 0; i < n; ++i) out[i] = motion_cost(*from[i], to).value;
   }
   double step_cost(double x0, double y0, double x1, double y1) const {
-    return kernels::mechanical_work_step(params, std::hypot(x1 - x0, y1 - y0),
+    return kernels::mechanical_work_step(params, kernels::planar_length(x1 - x0, y1 - y0),
                                          height->sample(x1, y1) - height->sample(x0, y0));
   }
   kernels::WorkStepCost rollout_model() const { return {height.get(), params}; }
@@ -116,7 +116,7 @@ struct PlaneProblem {
     return valid(a) && valid(b) && !obstacles.segment_hits(a.data(), b.data());
   }
   bool in_goal(const State& p) const {
-    return std::hypot(p[0] - goal_center[0], p[1] - goal_center[1]) <= goal_radius;
+    return kernels::planar_length(p[0] - goal_center[0], p[1] - goal_center[1]) <= goal_radius;
   }
   /// Lebesgue measure of the free space, estimated on a fixed 400 x 400 lattice
   /// (deterministic; obstacles may overlap). Row by row, each obstacle tests

@@ -29,6 +29,12 @@ struct Grid2 {
   double sample(double x, double y) const;
 };
 
+/// Length of (dx, dy). Not std::hypot: glibc's hypot (careful about overflow
+/// and last-bit rounding) was 8 % of a two-thread CARRT* solve's CPU time;
+/// scenario coordinates are bounded by 1e15 (the loader's limit), so the
+/// squares cannot overflow.
+inline double planar_length(double dx, double dy) { return std::sqrt(dx * dx + dy * dy); }
+
 /// Bilinear, edge-clamped value of `g` at (x, y) for T = double or simd::Batch
 /// (one point per lane, values fetched with gathers). Both forms run the same
 /// arithmetic, so they agree to the last bit where the compiler keeps the order.

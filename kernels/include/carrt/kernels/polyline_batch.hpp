@@ -66,7 +66,7 @@ double polyline_cost(const Model& model, const double* pts, std::size_t n) {
   double total = 0;
   for (std::size_t i = 1; i < n; ++i) {
     const double ax = pts[2 * i - 2], ay = pts[2 * i - 1], bx = pts[2 * i], by = pts[2 * i + 1];
-    const double len = std::hypot(bx - ax, by - ay);
+    const double len = planar_length(bx - ax, by - ay);
     if (len == 0.0) continue;
     const double k = detail::steps_for(len, model.max_step);
     total += model.segment(ax, ay, bx, by, len, k, k, true);
@@ -95,7 +95,7 @@ void polyline_costs_batch(const Model& model, const double* const* pts, std::siz
       ay[l] = pts[src][2 * i - 1];
       bx[l] = pts[src][2 * i];
       by[l] = pts[src][2 * i + 1];
-      len[l] = std::hypot(bx[l] - ax[l], by[l] - ay[l]);
+      len[l] = planar_length(bx[l] - ax[l], by[l] - ay[l]);
       steps[l] = detail::steps_for(len[l], model.max_step);
       if (l < count) max_k = std::fmax(max_k, steps[l]);
     }
