@@ -4,7 +4,7 @@
     bench_mpi_test.py CASE --carrt CARRT --mpiexec MPIEXEC --source-dir SRC --work-dir DIR
 
 `single` (the fixture) runs a tiny sweep (2 scenarios x 3 planners x 4 seeds,
-300 iterations per job, deadlines far beyond the job time so that every row is
+3 000 iterations per job, deadlines far beyond the job time so that every row is
 the final state) in one process; the other cases run the same sweep under
 MPIEXEC and compare their outputs with it, leaving out the fields that are wall
 times or name the host and start time (RUN_DEPENDENT below).
@@ -35,7 +35,7 @@ CSV_DROP = {
     "summary.csv": {"t_first_median", "t_5pct_median", "t_1pct_median"},
 }
 
-# Generous bound on one sweep of the tiny suite (it takes about a second).
+# Generous bound on one sweep of the tiny suite (it takes one or two seconds).
 SWEEP_TIMEOUT_S = 120
 
 
@@ -53,7 +53,10 @@ def suite(src):
         "planners": ["rrt", "rrtstar", "carrt-w"],
         "seeds": 4,
         "deadlines": [500, 1000],
-        "max_iterations": 300,
+        # Enough work per job (~50 ms) that a kill after the first journal line
+        # lands before the last: at 300 iterations the faster kernels of
+        # 2026-12-13 let the whole sweep finish first, three attempts in a row.
+        "max_iterations": 3000,
     }
 
 
@@ -204,10 +207,11 @@ def wait_for_lines(out, k, proc):
 
 def kill_and_resume(a, name, kill_all):
     # The kill races the sweep's last jobs: on a loaded machine the sweep can finish
-    # between the third journal line and the kill. Then nothing was interrupted and
-    # the attempt says nothing about --resume, so it is repeated (at most 3 times).
-    for attempt in range(3):
-        if kill_once(a, name, kill_all, last=attempt == 2):
+    # between the first journal line and the kill. Then nothing was interrupted and
+    # the attempt says nothing about --resume, so it is repeated (at most 10 times;
+    # with two CPU hogs beside it one attempt in six lost the race).
+    for attempt in range(10):
+        if kill_once(a, name, kill_all, last=attempt == 9):
             return
 
 
@@ -218,7 +222,7 @@ def kill_once(a, name, kill_all, last):
     proc = subprocess.Popen(mpirun(a, 2, bench_args(a, out, ["--mpi"])), env=mpi_env(),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
     try:
-        wait_for_lines(out, 3, proc)
+        wait_for_lines(out, 1, proc)  # as early as possible: the kill must land before the last line
         if kill_all:  # the whole allocation goes at once (node loss, pre-emption)
             for pid in session_pids(proc.pid):
                 os.kill(pid, signal.SIGKILL)
@@ -241,8 +245,8 @@ def kill_once(a, name, kill_all, last):
     if len(before) == N_JOBS and not last:
         print("%s: the sweep finished before the kill landed; again" % name)
         return False
-    if not 3 <= len(before) < N_JOBS:
-        raise Failed("after the kill the journal holds %d job lines; expected 3 .. %d" % (len(before), N_JOBS - 1))
+    if not 1 <= len(before) < N_JOBS:
+        raise Failed("after the kill the journal holds %d job lines; expected 1 .. %d" % (len(before), N_JOBS - 1))
     if os.path.exists(os.path.join(out, "rows.csv")):
         raise Failed("a killed sweep wrote rows.csv")
     print("%s: killed with %d of %d jobs journalled" % (name, len(before), N_JOBS))
