@@ -60,7 +60,7 @@ BENCHMARK(BM_Threads_CarrtW)->Args({20000, 0, 1})->Args({20000, 0, 2})->UseRealT
 BENCHMARK(BM_Threads_CarrtM)->Args({20000, 0, 1})->Args({20000, 0, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // The CE-heavy start of a CARRT* solve, where its time to 5 % of c_ref falls
-// (50-1 700 iterations on the shipped P1 scenarios): the first `iterations`
+// (54-1 737 iterations on p1o-s2, seeds 1-5): the first `iterations`
 // iterations of seeds 1-8 on p1-s1, on 1 and 2 workers (Args: iterations,
 // threads). Wall-clock time; the ratio of the two rows is the early speed-up.
 void BM_Start_CarrtW(benchmark::State& state) {

@@ -209,7 +209,7 @@ def kill_and_resume(a, name, kill_all):
     # The kill races the sweep's last jobs: on a loaded machine the sweep can finish
     # between the first journal line and the kill. Then nothing was interrupted and
     # the attempt says nothing about --resume, so it is repeated (at most 10 times;
-    # with two CPU hogs beside it one attempt in six lost the race).
+    # with two CPU hogs beside it, 11 of 12 runs of three attempts won the race).
     for attempt in range(10):
         if kill_once(a, name, kill_all, last=attempt == 9):
             return

@@ -111,7 +111,7 @@ class Planner {
     // The CE baselines' sampler is sequential state (refitted on every new best path,
     // TCERRT*'s trajectory queue), so they grow on the solving thread only.
     parallel_ = workers > 1 && !ce_;
-    // The arena's own start (a few us once the runtime runs, carrt::WorkerThreads)
+    // The arena's own start (~20 us once the runtime runs, carrt::WorkerThreads)
     // happens here, so a Solver pays it at construction rather than in solve().
     if (workers > 1) arena_.initialize();
     workers_ = std::vector<PhaseProfiler>(workers);

@@ -42,8 +42,8 @@ inline Index to_index(const Batch& a) { return xsimd::to_int(a); }
 /// Hardware gathers where the batch is AVX-512 or AVX2 wide: xsimd 8.1's
 /// Batch::gather names its kernel with explicit template arguments that the
 /// AVX-512F/AVX2 overloads cannot take, so it always picks the generic path
-/// (eight scalar loads and lane inserts), which measured ~40 % of a CE
-/// evaluation on AVX-512. Same values, loaded by one instruction (the masked
+/// (eight scalar loads and lane inserts), which perf measured at 35 % of a
+/// one-thread CARRT*(W) solve on AVX-512. Same values, loaded by one instruction (the masked
 /// form, all lanes on: GCC 12 warns that the plain one reads an undefined source).
 inline Batch gather(const double* p, const Index& i) {
 #if XSIMD_WITH_AVX512F
