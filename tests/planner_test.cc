@@ -65,6 +65,31 @@ INSTANTIATE_TEST_SUITE_P(
              (std::get<1>(param_info.param) == CostType::Integral ? "_integral" : "_work");
     });
 
+// A sample left out of every block would keep its zero-initialised cost and
+// win the CE ranking; one in two blocks would be drawn twice.
+TEST(CeBlockLayout, CoversEverySampleOnceInBlocksOfAtMostOneBatch) {
+  for (const std::size_t width : {1u, 2u, 4u, 8u})
+    for (std::size_t parts = 1; parts <= 3; ++parts)
+      for (std::size_t n = 1; n <= 130; ++n) {
+        const CeBlockLayout layout(n, parts, width);
+        std::vector<int> seen(n, 0);
+        for (std::size_t b = 0; b < layout.blocks; ++b) {
+          const auto [lo, hi] = layout.range(b);
+          ASSERT_LE(lo, hi);
+          ASSERT_LE(hi - lo, width);
+          for (std::size_t i = lo; i < hi; ++i) ++seen[i];
+        }
+        for (std::size_t i = 0; i < n; ++i)
+          ASSERT_EQ(seen[i], 1) << "n " << n << " parts " << parts << " width " << width
+                                << " sample " << i;
+      }
+  // 100 samples in halves: 6 batches of 8 and a pair each, instead of 12 + 4.
+  const CeBlockLayout halves(100, 2, 8);
+  EXPECT_EQ(halves.blocks, 14u);
+  EXPECT_EQ(halves.range(6), (std::pair<std::size_t, std::size_t>{48, 50}));
+  EXPECT_EQ(halves.range(13), (std::pair<std::size_t, std::size_t>{98, 100}));
+}
+
 TEST(TreeInvariants, CarrtKeepsExtraBranchesInTe) {
   const auto s = bumpy_with_obstacles(CostType::Integral);
   const auto problem = make_integral_problem(s);

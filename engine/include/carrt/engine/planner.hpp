@@ -55,6 +55,25 @@ concept PlanningProblem = requires(const P& p, const typename P::State& a) {
   p.objective;
 };
 
+/// How CE_Extend cuts its n samples into evaluation blocks of at most `width`
+/// (one SIMD batch): `parts` equal ranges, each cut into batches with a
+/// partial last one. The layout depends on neither the thread count nor the
+/// block order, so neither do the results.
+struct CeBlockLayout {
+  std::size_t n, width, part, per_part, blocks;
+  CeBlockLayout(std::size_t n_samples, std::size_t parts, std::size_t w)
+      : n(n_samples),
+        width(w),
+        part((n_samples + parts - 1) / parts),
+        per_part((part + w - 1) / w),
+        blocks(parts * per_part) {}
+  /// Block b's samples [first, second); empty when n is too small to fill every part.
+  std::pair<std::size_t, std::size_t> range(std::size_t b) const {
+    const std::size_t lo = std::min(n, (b / per_part) * part + (b % per_part) * width);
+    return {lo, std::min({n, (b / per_part + 1) * part, lo + width})};
+  }
+};
+
 /// Cost-aware RRT* (CARRT*) after Suh, Gong and Oh, "Fast Sampling-Based
 /// Cost-Aware Path Planning with Nonmyopic Extensions Using Cross Entropy"
 /// (IEEE T-RO 2017), with RRT and RRT* (Karaman and Frazzoli, IJRR 2011) as the
@@ -1061,7 +1080,7 @@ class Planner {
         // id, sample index), so drawing runs in parallel with the ranking and
         // the samples depend neither on the thread count nor on the SIMD width.
         auto evaluation = c.prof.scope(Phase::CeEvaluate, N * (m + 1));
-        if (!evaluate_blocks(N, [&](std::size_t begin, std::size_t count) {
+        if (!evaluate_blocks(N, 2, [&](std::size_t begin, std::size_t count) {
               for (std::size_t i = begin; i < begin + count; ++i) {
                 double* w = &buf[i * P];
                 kernels::Rng rng(stream, i);
@@ -1120,6 +1139,16 @@ class Planner {
       }
     }
     if constexpr (requires { problem_.objective.polyline_model(); } && D == 2) {
+      // A batch costs as much with few lanes as with all; up to half a batch
+      // the scalar form is cheaper (BM_CeExtend/1: 4 % per CE_Extend with the
+      // last 4 of 100 samples scalar). The costs agree to rounding; which
+      // samples go scalar depends only on the block layout, so results do not
+      // depend on the thread count.
+      if (count <= kernels::simd::kLanes / 2) {
+        for (std::size_t i = 0; i < count; ++i)
+          out[i] = ok[i] ? kernels::polyline_cost(problem_.objective.polyline_model(), &pts[i * n * D], n) : kInf;
+        return;
+      }
       for (std::size_t begin = 0; begin < count; begin += kernels::simd::kLanes) {
         const std::size_t c = std::min(kernels::simd::kLanes, count - begin);
         std::array<const double*, kernels::simd::kLanes> ptr{};
@@ -1163,23 +1192,30 @@ class Planner {
     kernels::refit_gaussians(ptrs, s_.ce_min_sigma * s_.ce_min_sigma, g);
   }
 
-  /// Calls f(begin, count) for blocks of one SIMD batch of samples, in parallel
-  /// on the planner's arena. Blocks are fixed by index, so results do not depend
-  /// on the number of threads. Isolated: a worker waiting here for the other
-  /// blocks runs only blocks of this call, never another speculation, so each
-  /// worker's profiler sees properly nested phases.
+  /// Calls f(begin, count) for the blocks of CeBlockLayout(n, parts, one SIMD
+  /// batch), in parallel on the planner's arena. parts = 2 lets two workers take equal loads when a partial block is
+  /// cheaper than a full one (waypoint ranking, below half a batch it goes
+  /// scalar): 100 samples are then 2 x (6 batches + 2 samples) instead of 12
+  /// batches + 4 samples, which two workers split 7 : 6.
+  /// Isolated: a worker waiting here for the other blocks runs only blocks of
+  /// this call, never another speculation, so each worker's profiler sees
+  /// properly nested phases.
   /// False when the deadline passed before every block ran: the caller then
   /// drops this CE iteration (its costs are incomplete) and keeps the best so far.
   template <class F>
-  bool evaluate_blocks(std::size_t n, F&& f) {
-    constexpr std::size_t W = kernels::simd::kLanes;
-    const std::size_t blocks = (n + W - 1) / W;
+  bool evaluate_blocks(std::size_t n, std::size_t parts, F&& f) {
+    const CeBlockLayout layout(n, parts, kernels::simd::kLanes);
+    const std::size_t blocks = layout.blocks;
+    const auto run = [&](std::size_t b) {
+      const auto [lo, hi] = layout.range(b);
+      if (hi > lo) f(lo, hi - lo);
+    };
     std::atomic<bool> late{false};
     std::atomic<std::uint64_t> hb{0};  // the handoff of grow_round
     if (workers_.size() == 1) {  // one thread: no task arena to enter
       for (std::size_t b = 0; b < blocks; ++b) {
         if (out_of_time()) return false;
-        f(b * W, std::min(W, n - b * W));
+        run(b);
       }
       return true;
     }
@@ -1197,7 +1233,7 @@ class Planner {
               late.store(true, std::memory_order_relaxed);
               break;
             }
-            f(b * W, std::min(W, n - b * W));
+            run(b);
           }
           block_event(slot, 'E');
           hb.fetch_add(1, std::memory_order_acq_rel);
@@ -1272,7 +1308,9 @@ class Planner {
         {
           auto evaluation = c.prof.scope(Phase::CeEvaluate);
           // Each sample from its own stream, as for waypoints.
-          const bool complete = evaluate_blocks(N, [&](std::size_t begin, std::size_t count) {
+          // One part: a partial rollout batch costs a full one, so two parts would
+          // only add a block (a one-thread solve pays it).
+          const bool complete = evaluate_blocks(N, 1, [&](std::size_t begin, std::size_t count) {
             constexpr std::size_t W = kernels::simd::kLanes;
             for (std::size_t i = begin; i < begin + count; ++i) {
               double* w = &buf[i * P];
