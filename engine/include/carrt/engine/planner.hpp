@@ -1140,10 +1140,10 @@ class Planner {
     }
     if constexpr (requires { problem_.objective.polyline_model(); } && D == 2) {
       // A batch costs as much with few lanes as with all; up to half a batch
-      // the scalar form is cheaper (BM_CeExtend/1: 4 % per CE_Extend with the
-      // last 4 of 100 samples scalar). The costs agree to rounding; which
-      // samples go scalar depends only on the block layout, so results do not
-      // depend on the thread count.
+      // the scalar form is cheaper (with CeBlockLayout's two trailing pairs
+      // scalar, BM_CeExtend/1 took 4 % less, docs/performance.md). The costs
+      // agree only to rounding, so which samples go scalar must depend on the
+      // block layout alone, never on the thread count.
       if (count <= kernels::simd::kLanes / 2) {
         for (std::size_t i = 0; i < count; ++i)
           out[i] = ok[i] ? kernels::polyline_cost(problem_.objective.polyline_model(), &pts[i * n * D], n) : kInf;
@@ -1193,10 +1193,11 @@ class Planner {
   }
 
   /// Calls f(begin, count) for the blocks of CeBlockLayout(n, parts, one SIMD
-  /// batch), in parallel on the planner's arena. parts = 2 lets two workers take equal loads when a partial block is
-  /// cheaper than a full one (waypoint ranking, below half a batch it goes
-  /// scalar): 100 samples are then 2 x (6 batches + 2 samples) instead of 12
-  /// batches + 4 samples, which two workers split 7 : 6.
+  /// batch), in parallel on the planner's arena. parts = 2 gives two workers
+  /// equal loads when a partial block is cheaper than a full one (waypoint
+  /// ranking goes scalar below half a batch): 100 samples are then
+  /// 2 x (6 batches + 2 samples) instead of 12 batches + 4 samples, which two
+  /// workers split 7 : 6 blocks.
   /// Isolated: a worker waiting here for the other blocks runs only blocks of
   /// this call, never another speculation, so each worker's profiler sees
   /// properly nested phases.
