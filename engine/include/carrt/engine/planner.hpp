@@ -1139,21 +1139,15 @@ class Planner {
       }
     }
     if constexpr (requires { problem_.objective.polyline_model(); } && D == 2) {
-      // A batch costs as much with few lanes as with all; up to half a batch
-      // the scalar form is cheaper (with CeBlockLayout's two trailing pairs
-      // scalar, BM_CeExtend/1 took 4 % less, docs/performance.md). The costs
-      // agree only to rounding, so which samples go scalar must depend on the
-      // block layout alone, never on the thread count.
-      if (count <= kernels::simd::kLanes / 2) {
-        for (std::size_t i = 0; i < count; ++i)
-          out[i] = ok[i] ? kernels::polyline_cost(problem_.objective.polyline_model(), &pts[i * n * D], n) : kInf;
-        return;
-      }
+      // A block of at most half a batch is ranked scalar by the kernel; the
+      // costs agree with the batch form only to rounding, so that choice
+      // follows CeBlockLayout alone, never the thread count.
+      const auto model = problem_.objective.polyline_model();
       for (std::size_t begin = 0; begin < count; begin += kernels::simd::kLanes) {
         const std::size_t c = std::min(kernels::simd::kLanes, count - begin);
         std::array<const double*, kernels::simd::kLanes> ptr{};
         for (std::size_t l = 0; l < c; ++l) ptr[l] = &pts[(begin + l) * n * D];
-        kernels::polyline_costs_batch(problem_.objective.polyline_model(), ptr.data(), c, n, out + begin);
+        kernels::polyline_costs_batch(model, ptr.data(), c, n, out + begin);
       }
     } else {
       for (std::size_t i = 0; i < count; ++i) {
@@ -1194,8 +1188,8 @@ class Planner {
 
   /// Calls f(begin, count) for the blocks of CeBlockLayout(n, parts, one SIMD
   /// batch), in parallel on the planner's arena. parts = 2 gives two workers
-  /// equal loads when a partial block is cheaper than a full one (waypoint
-  /// ranking goes scalar below half a batch): 100 samples are then
+  /// equal loads when a partial block is cheaper than a full one
+  /// (polyline_costs_batch goes scalar below half a batch): 100 samples are then
   /// 2 x (6 batches + 2 samples) instead of 12 batches + 4 samples, which two
   /// workers split 7 : 6 blocks.
   /// Isolated: a worker waiting here for the other blocks runs only blocks of

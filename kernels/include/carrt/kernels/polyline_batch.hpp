@@ -75,11 +75,14 @@ double polyline_cost(const Model& model, const double* pts, std::size_t n) {
 }
 
 /// Costs of `count` <= simd::kLanes polylines of n points each; lane l's points
-/// are pts[l][0..2n). out[l] receives the cost.
+/// are pts[l][0..2n). out[l] receives the cost. A batch costs as much with few
+/// lanes as with all, so up to half a batch the polylines go one by one
+/// (BM_CeExtend/1 took 4 % less with the CE's two trailing pairs of 100
+/// samples scalar, docs/performance.md); the two forms agree to rounding.
 template <class Model>
 void polyline_costs_batch(const Model& model, const double* const* pts, std::size_t count, std::size_t n,
                           double* out) {
-  if constexpr (!simd::kGathersPay) {
+  if (!simd::kGathersPay || count <= simd::kLanes / 2) {
     for (std::size_t l = 0; l < count; ++l) out[l] = polyline_cost(model, pts[l], n);
     return;
   }
