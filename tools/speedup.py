@@ -10,6 +10,14 @@ c_ref comes from the README table (| name | c_ref |) for the scenarios in the
 README's directory, otherwise from `carrt reference`. Runs one solve at a time. A seed that
 never reaches the target counts as +inf (the median is then +inf when more
 than half do). Standard library only.
+
+--core-check N runs a fixed one-thread solve (the first scenario, seed 1,
+--core-check-iterations iterations, default 2000) N times pinned to each core
+alone, and N times on all cores at once, before and after the sittings, and
+prints the median times. On a shared or virtual machine the cores need not be
+equally fast, nor as fast with all of them busy as with one; threads sharing
+the work can at best gain fast_alone * sum(1 / t_all_busy) over one thread on
+the fastest core, which is printed as the ceiling to read the ratio against.
 """
 import argparse
 import json
@@ -50,6 +58,50 @@ def run(carrt, scenario, planner, seed, threads, budget):
         return json.load(open(f.name))
 
 
+def pinned_solve(carrt, scenario, planner, iterations, core):
+    """Starts the fixed one-thread solve pinned to `core`; returns (process, result file)."""
+    f = tempfile.NamedTemporaryFile(suffix=".json")
+    p = subprocess.Popen([carrt, "plan", scenario, "--planner", planner, "--iterations", str(iterations),
+                          "--time", "1000", "--seed", "1", "--threads", "1", "--out", f.name, "--quiet"],
+                         preexec_fn=lambda: os.sched_setaffinity(0, {core}))
+    return p, f
+
+
+def solve_time(p, f):
+    if p.wait() != 0:
+        raise SystemExit("speedup.py: a solve of the core check failed")
+    t = json.load(open(f.name))["stats"]["time_s"]
+    f.close()
+    return t
+
+
+def core_times(carrt, scenario, planner, iterations, runs):
+    """Median solve time of a fixed one-thread solve pinned to each core, alone
+    (one core at a time) and with every core running one at once."""
+    cores = sorted(os.sched_getaffinity(0))
+    alone = {c: [] for c in cores}
+    together = {c: [] for c in cores}
+    for _ in range(runs):
+        for c in cores:
+            alone[c].append(solve_time(*pinned_solve(carrt, scenario, planner, iterations, c)))
+        started = {c: pinned_solve(carrt, scenario, planner, iterations, c) for c in cores}
+        for c, (p, f) in started.items():
+            together[c].append(solve_time(p, f))
+    med = statistics.median
+    return {c: med(v) for c, v in alone.items()}, {c: med(v) for c, v in together.items()}
+
+
+def print_core_check(label, times):
+    alone, together = times
+    fast = min(alone.values())
+    # Work shared dynamically runs at the sum of the cores' rates while all are
+    # busy; one thread runs at best at the fastest core's rate alone.
+    ceiling = fast * sum(1 / t for t in together.values())
+    cells = ", ".join(f"core {c} {alone[c] * 1e3:.1f} ms alone / {together[c] * 1e3:.1f} ms all busy" for c in alone)
+    print(f"core check ({label}): {cells}; ceiling over one thread on the fastest core = {ceiling:.2f}x",
+          flush=True)
+
+
 def median(xs):
     xs = sorted(xs)
     return statistics.median(xs) if all(math.isfinite(x) for x in xs[: len(xs) // 2 + 1]) else math.inf
@@ -65,7 +117,12 @@ def main():
     ap.add_argument("--budget", type=float, default=1.0)
     ap.add_argument("--gap", type=float, default=0.05)
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--core-check", type=int, default=0, metavar="N",
+                    help="time a fixed one-thread solve N times on each core alone and on all at once, before and after (0: off)")
+    ap.add_argument("--core-check-iterations", type=int, default=2000)
     a = ap.parse_args()
+    if a.core_check > 0:
+        print_core_check("before", core_times(a.carrt, a.scenarios[0], a.planner, a.core_check_iterations, a.core_check))
     table = ref_table(a.ref)
     ref_dir = os.path.realpath(os.path.dirname(a.ref)) if a.ref else None
     head = "| scenario | c_ref | " + " | ".join(f"t to {a.gap:.0%}, {t} thr" for t in a.threads)
@@ -103,6 +160,8 @@ def main():
     if ratios:
         print(f"\nmedian time ratio over scenarios: {statistics.median(ratios):.2f}x; "
               f"median iterations/s ratio: {statistics.median(it_ratios):.2f}x")
+    if a.core_check > 0:
+        print_core_check("after", core_times(a.carrt, a.scenarios[0], a.planner, a.core_check_iterations, a.core_check))
     return 0
 
 
