@@ -51,18 +51,22 @@ def c_ref(carrt, scenario, table, ref_dir):
         return name, json.load(open(f.name))["cost"]
 
 
+def plan_cmd(carrt, scenario, planner, seed, threads, budget, out, iterations=None):
+    cmd = [carrt, "plan", scenario, "--planner", planner, "--time", str(budget), "--seed", str(seed),
+           "--threads", str(threads), "--out", out, "--quiet"]
+    return cmd + ["--iterations", str(iterations)] if iterations else cmd
+
+
 def run(carrt, scenario, planner, seed, threads, budget):
     with tempfile.NamedTemporaryFile(suffix=".json") as f:
-        subprocess.run([carrt, "plan", scenario, "--planner", planner, "--time", str(budget), "--seed", str(seed),
-                        "--threads", str(threads), "--out", f.name, "--quiet"], check=True)
+        subprocess.run(plan_cmd(carrt, scenario, planner, seed, threads, budget, f.name), check=True)
         return json.load(open(f.name))
 
 
 def pinned_solve(carrt, scenario, planner, iterations, core):
     """Starts the fixed one-thread solve pinned to `core`; returns (process, result file)."""
     f = tempfile.NamedTemporaryFile(suffix=".json")
-    p = subprocess.Popen([carrt, "plan", scenario, "--planner", planner, "--iterations", str(iterations),
-                          "--time", "1000", "--seed", "1", "--threads", "1", "--out", f.name, "--quiet"],
+    p = subprocess.Popen(plan_cmd(carrt, scenario, planner, 1, 1, 1000, f.name, iterations),
                          preexec_fn=lambda: os.sched_setaffinity(0, {core}))
     return p, f
 
@@ -119,7 +123,7 @@ def main():
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--core-check", type=int, default=0, metavar="N",
                     help="time a fixed one-thread solve N times on each core alone and on all at once, before and after (0: off)")
-    ap.add_argument("--core-check-iterations", type=int, default=2000)
+    ap.add_argument("--core-check-iterations", type=int, default=2000, help="iterations of the core check's solve")
     a = ap.parse_args()
     if a.core_check > 0:
         print_core_check("before", core_times(a.carrt, a.scenarios[0], a.planner, a.core_check_iterations, a.core_check))
