@@ -1,6 +1,6 @@
 // Kernel throughput: unicycle rollouts (scalar reference vs SIMD batch, one
 // thread vs all), edge costs (fixed 0.01 steps vs exact per cell, scalar and
-// batch) and CE waypoint polylines (scalar vs batch), on a shipped P1 map.
+// batch; mechanical work sampled vs per-cell quadratic) and CE waypoint polylines (scalar vs batch), on a shipped P1 map.
 #include <benchmark/benchmark.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -179,6 +179,34 @@ void BM_EdgeCost_ExactPerCellBatch(benchmark::State& state) {
 BENCHMARK(BM_EdgeCost_FixedStep001);
 BENCHMARK(BM_EdgeCost_ExactPerCell);
 BENCHMARK(BM_EdgeCost_ExactPerCellBatch)->Arg(16)->Arg(64);
+
+// Mechanical-work edges on a shipped P2 terrain: the same 1-unit segments, with
+// the heights of every 1 cm step looked up in the map (the scalar reference) or
+// taken from each cell's quadratic (what the planners use). Ratio within one run:
+// BM_WorkEdge_Sampled time / BM_WorkEdge_Quadratic time.
+const WorkProblem& work_problem() {
+  static const PlaneScenario s = load_scenario(CARRT_SCENARIO_DIR "/shared/p2-hill.json");
+  static const WorkProblem p = make_work_problem(s);
+  return p;
+}
+
+template <double (*Edge)(const kernels::Grid2&, const kernels::MechanicalWorkParams&, const double*, const double*)>
+void BM_WorkEdge(benchmark::State& state) {
+  const Segments s;
+  const auto& o = work_problem().objective;
+  double sum = 0;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < s.ax.size(); ++i) {
+      const double a[2] = {s.ax[i], s.ay[i]}, b[2] = {s.bx[i], s.by[i]};
+      sum += Edge(*o.height, o.params, a, b);
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * s.ax.size()));
+}
+
+BENCHMARK(BM_WorkEdge<kernels::mechanical_work_segment_sampled>)->Name("BM_WorkEdge_Sampled");
+BENCHMARK(BM_WorkEdge<kernels::mechanical_work_segment>)->Name("BM_WorkEdge_Quadratic");
 
 // CE waypoint samples: polylines of m + 2 = 8 points across the map.
 struct Polylines {

@@ -1,7 +1,9 @@
 // Edge-cost kernels against closed forms and an independent fine-step reference.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "carrt/kernels/rng.hpp"
 #include "carrt/kernels/segment_cost.hpp"
@@ -134,6 +136,44 @@ TEST(MechanicalWork, CentimetreStepsAreConvergedWithinOnePercent) {
     const double c = kernels::mechanical_work_segment(g, coarse, a, b);
     const double f = kernels::mechanical_work_segment(g, fine, a, b);
     EXPECT_NEAR(c, f, 0.01 * f);
+  }
+}
+
+// The rises from each cell's quadratic against two bilinear lookups per step, on
+// a non-square map, with segments that leave the map, run along grid lines,
+// pass through grid nodes, or are shorter than one step.
+TEST(MechanicalWork, QuadraticRisesMatchSampledReference) {
+  Grid2 g;
+  g.rows = 23;
+  g.cols = 37;
+  g.xmin = -3;
+  g.xmax = 4.2;
+  g.ymin = -2;
+  g.ymax = 2.4;
+  kernels::Rng rng(41);
+  for (std::size_t i = 0; i < g.rows * g.cols; ++i) g.values.push_back(rng.uniform(-0.4, 0.6));
+  std::vector<std::array<double, 4>> segs;
+  for (int t = 0; t < 300; ++t)
+    segs.push_back({rng.uniform(-4, 5), rng.uniform(-3, 3.5), rng.uniform(-4, 5), rng.uniform(-3, 3.5)});
+  const double hx = g.hx(), hy = g.hy();
+  segs.push_back({-3, -2 + 5 * hy, 4.2, -2 + 5 * hy});              // along a grid line
+  segs.push_back({-3 + 7 * hx, -2, -3 + 7 * hx, 2.4});               // along a grid line
+  segs.push_back({-3, -2, -3 + 20 * hx, -2 + 20 * hy});              // through grid nodes
+  segs.push_back({0.1, 0.2, 0.1 + 3e-3, 0.2 - 2e-3});                // shorter than a step
+  segs.push_back({0.1, 0.2, 0.1, 0.2});                              // empty
+  segs.push_back({-9, -9, 9, 9});                                    // mostly off the map
+  for (kernels::MechanicalWorkParams p : {kernels::MechanicalWorkParams{}, [] {
+         kernels::MechanicalWorkParams q;
+         q.max_step = 0.037;
+         q.mu = 0.05;
+         return q;
+       }()}) {
+    for (const auto& s4 : segs) {
+      const double a[2] = {s4[0], s4[1]}, b[2] = {s4[2], s4[3]};
+      const double ref = kernels::mechanical_work_segment_sampled(g, p, a, b);
+      EXPECT_NEAR(kernels::mechanical_work_segment(g, p, a, b), ref, 1e-9 * ref + 1e-12)
+          << a[0] << "," << a[1] << " -> " << b[0] << "," << b[1];
+    }
   }
 }
 

@@ -149,8 +149,8 @@ double line_integral_midpoint(const Grid2& map, const double a[2], const double 
   return sum * length / static_cast<double>(steps);
 }
 
-double mechanical_work_segment(const Grid2& height, const MechanicalWorkParams& p,
-                               const double a[2], const double b[2]) {
+double mechanical_work_segment_sampled(const Grid2& height, const MechanicalWorkParams& p,
+                                       const double a[2], const double b[2]) {
   const double dx = b[0] - a[0], dy = b[1] - a[1];
   const double length = planar_length(dx, dy);
   if (length == 0.0) return 0.0;
@@ -170,6 +170,86 @@ double mechanical_work_segment(const Grid2& height, const MechanicalWorkParams& 
     }
   });
   return sum;
+}
+
+namespace {
+// Steps of one segment waiting for their step costs: the cell walk fills it with
+// (dh, ds) pairs, the SIMD flush evaluates whole batches of them. Zero padding
+// costs exactly 0, so a partial batch needs no mask.
+class StepBuffer {
+ public:
+  explicit StepBuffer(const MechanicalWorkParams& p) : p_(p) {}
+  // n steps of length ds whose rises are alpha, alpha + beta, ..., alpha + (n-1) beta.
+  void append(double alpha, double beta, double ds, std::size_t n) {
+    std::size_t k0 = 0;
+    while (k0 < n) {
+      const std::size_t take = std::min(n - k0, kSize - used_);
+      double* dh = &dh_[used_];
+      double* dsp = &ds_[used_];
+      for (std::size_t k = 0; k < take; ++k) {
+        dh[k] = alpha + beta * static_cast<double>(k0 + k);
+        dsp[k] = ds;
+      }
+      used_ += take;
+      k0 += take;
+      if (used_ == kSize) flush();
+    }
+  }
+  double total() {
+    flush();
+    return sum_;
+  }
+
+ private:
+  static constexpr std::size_t kSize = 32 * simd::kLanes;
+  void flush() {
+    if (used_ == 0) return;
+    const std::size_t padded = (used_ + simd::kLanes - 1) / simd::kLanes * simd::kLanes;
+    for (std::size_t i = used_; i < padded; ++i) dh_[i] = ds_[i] = 0.0;
+    simd::Batch acc(0.0);
+    for (std::size_t i = 0; i < padded; i += simd::kLanes)
+      acc = acc + mechanical_work_step(p_, simd::load(&ds_[i]), simd::load(&dh_[i]));
+    alignas(64) std::array<double, simd::kLanes> lanes{};
+    simd::store(acc, lanes.data());
+    for (const double v : lanes) sum_ += v;
+    used_ = 0;
+  }
+  const MechanicalWorkParams& p_;
+  std::size_t used_ = 0;
+  double sum_ = 0.0;
+  alignas(64) std::array<double, kSize> dh_, ds_;
+};
+}  // namespace
+
+double mechanical_work_segment(const Grid2& height, const MechanicalWorkParams& p,
+                               const double a[2], const double b[2]) {
+  const double dx = b[0] - a[0], dy = b[1] - a[1];
+  const double length = planar_length(dx, dy);
+  if (length == 0.0) return 0.0;
+  const double inv_hx = static_cast<double>(height.cols - 1) / (height.xmax - height.xmin);
+  const double inv_hy = static_cast<double>(height.rows - 1) / (height.ymax - height.ymin);
+  StepBuffer steps(p);
+  // The same steps as mechanical_work_segment_sampled. Inside one cell piece the
+  // height along the line is h(t) = c0 + c1 t + c2 t^2 (see line_integral_exact),
+  // so the rise of step k (t_k = t0 + k dt) is dt (c1 + c2 (2 t0 + (2k - 1) dt)),
+  // linear in k: no bilinear lookups, and no cancellation of two nearly equal
+  // heights either.
+  detail::for_each_cell_piece(height, a, b, [&](double t0, double t1) {
+    const double tm = 0.5 * (t0 + t1);
+    const AxisPiece px = axis_piece(a[0], dx, tm, height.xmin, inv_hx, height.cols);
+    const AxisPiece py = axis_piece(a[1], dy, tm, height.ymin, inv_hy, height.rows);
+    const double* r0 = &height.values[py.cell * height.cols + px.cell];
+    const double* r1 = r0 + height.cols;
+    const double B = r0[1] - r0[0], C = r1[0] - r0[0], E = r1[1] - r1[0] - r0[1] + r0[0];
+    const double c1 = B * px.sw + C * py.sw + E * (px.w0 * py.sw + py.w0 * px.sw);
+    const double c2 = E * px.sw * py.sw;
+    const double piece = (t1 - t0) * length;
+    const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(piece / p.max_step - 1e-9)));
+    const double ds = piece / static_cast<double>(n);
+    const double dt = (t1 - t0) / static_cast<double>(n);
+    steps.append(dt * (c1 + c2 * (2.0 * t0 + dt)), 2.0 * c2 * dt * dt, ds, n);
+  });
+  return steps.total();
 }
 
 }  // namespace carrt::kernels

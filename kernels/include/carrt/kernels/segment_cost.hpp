@@ -45,9 +45,18 @@ struct MechanicalWorkParams {
 /// each step costs
 /// max(0, m g dh + mu m g ds + F_drag ds3) + epsilon ds (ds horizontal,
 /// ds3 = sqrt(ds^2 + dh^2)). The positive part does not add over coarse steps,
-/// which is why the step bound belongs to the definition. O(n).
+/// which is why the step bound belongs to the definition. O(n), but no map
+/// lookup per step: each cell piece's height is a quadratic in t, whose
+/// differences give the steps' rises, and the step costs are evaluated a SIMD
+/// batch of steps at a time. Equal to mechanical_work_segment_sampled up to
+/// rounding.
 double mechanical_work_segment(const Grid2& height, const MechanicalWorkParams& p,
                                const double a[2], const double b[2]);
+
+/// The scalar reference of mechanical_work_segment: every step's heights are
+/// bilinear lookups of the map at its two ends (tests and benchmarks only).
+double mechanical_work_segment_sampled(const Grid2& height, const MechanicalWorkParams& p,
+                                       const double a[2], const double b[2]);
 
 /// One step of the mechanical-work criterion with horizontal length ds and
 /// height change dh: max(0, m g dh + mu m g ds + F_drag sqrt(ds^2 + dh^2)) + eps ds.
