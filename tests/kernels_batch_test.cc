@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -105,6 +106,75 @@ TEST(SimdGather, LoadsEachLanesElement) {
   }
 }
 
+// simd::gather_pair (one 64-bit gather, then both halves widened): every lane
+// gets exactly its own word's two floats, scalar and batch alike.
+TEST(SimdGather, PairLoadsEachLanesWord) {
+  std::vector<std::uint64_t> w(4096);
+  std::vector<float> lo(w.size()), hi(w.size());
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    lo[i] = 0.5f * static_cast<float>(i) - 3.0f;
+    hi[i] = -1.25f * static_cast<float>(i) + 0.125f;
+    std::uint32_t a, b;
+    std::memcpy(&a, &lo[i], 4);
+    std::memcpy(&b, &hi[i], 4);
+    w[i] = a | (static_cast<std::uint64_t>(b) << 32);
+  }
+  Rng rng(19, 0);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::array<std::int64_t, simd::kLanes> idx{};
+    for (auto& i : idx) i = static_cast<std::int64_t>(rng.uniform() * static_cast<double>(w.size() - 1));
+    simd::Batch l, h;
+    simd::gather_pair(w.data(), simd::Index::load_unaligned(idx.data()), l, h);
+    std::array<double, simd::kLanes> ol{}, oh{};
+    simd::store(l, ol.data());
+    simd::store(h, oh.data());
+    for (std::size_t k = 0; k < simd::kLanes; ++k) {
+      const auto i = static_cast<std::size_t>(idx[k]);
+      ASSERT_EQ(ol[k], static_cast<double>(lo[i])) << "lane " << k;
+      ASSERT_EQ(oh[k], static_cast<double>(hi[i])) << "lane " << k;
+      double sl, sh;
+      simd::gather_pair(w.data(), idx[k], sl, sh);
+      ASSERT_EQ(sl, ol[k]);
+      ASSERT_EQ(sh, oh[k]);
+    }
+  }
+}
+
+// The ranking copy's lookups against Grid2's, inside and outside the map, on a
+// non-square grid, for maps of ordinary, negative and huge values (the scaling
+// keeps 1e300 from overflowing single precision).
+TEST(PairGrid, LookupsMatchGridWithinSinglePrecision) {
+  for (const double magnitude : {1.0, 1e-3, 1e300}) {
+    Grid2 g;
+    g.rows = 19;
+    g.cols = 33;
+    g.xmin = -4;
+    g.xmax = 5;
+    g.ymin = -2;
+    g.ymax = 3;
+    Rng rng(23, 0);
+    for (std::size_t i = 0; i < g.rows * g.cols; ++i) g.values.push_back(magnitude * rng.uniform(-1, 1));
+    const PairGrid2 pg(g);
+    const double largest = magnitude;
+    for (int trial = 0; trial < 100; ++trial) {
+      std::array<double, simd::kLanes> x{}, y{};
+      for (std::size_t l = 0; l < simd::kLanes; ++l) {
+        x[l] = rng.uniform(-6, 7);
+        y[l] = rng.uniform(-3, 4);
+      }
+      std::array<double, simd::kLanes> batch{};
+      simd::store(bilinear(pg, simd::load(x.data()), simd::load(y.data())), batch.data());
+      for (std::size_t l = 0; l < simd::kLanes; ++l) {
+        const double exact = g.sample(x[l], y[l]);
+        const double ranked = bilinear(pg, x[l], y[l]);
+        ASSERT_TRUE(std::isfinite(ranked));
+        EXPECT_NEAR(ranked, exact, 2e-7 * largest) << x[l] << ", " << y[l];
+        EXPECT_NEAR(batch[l], ranked, 1e-12 * largest) << "lane " << l;
+      }
+    }
+  }
+}
+
 TEST(RolloutBatch, IntegralMatchesScalarReference) {
   const Grid2 g = smooth_map(1.0);
   check_rollouts(IntegralStepCost{&g, 0.01}, integral_step_ref);
@@ -138,7 +208,8 @@ void check_polylines(const Model& model) {
 
 TEST(PolylineBatch, IntegralMatchesScalarAndApproximatesExactCost) {
   const Grid2 g = smooth_map(1.0);
-  const IntegralPolylineCost model{&g, 0.01, std::min(g.hx(), g.hy())};
+  const PairGrid2 pg(g);
+  const IntegralPolylineCost model{&pg, 0.01, std::min(g.hx(), g.hy())};
   check_polylines(model);
   // The ranking cost is close to the exact per-cell cost on a smooth map.
   const double pts[] = {-12, -3, -2, 9, 7, 1, 13, 12};
@@ -151,7 +222,8 @@ TEST(PolylineBatch, IntegralMatchesScalarAndApproximatesExactCost) {
 
 TEST(PolylineBatch, WorkMatchesScalarAndApproximatesExactCost) {
   const Grid2 g = smooth_map(2.0);
-  const WorkPolylineCost model{&g, MechanicalWorkParams{}, 0.01};
+  const PairGrid2 pg(g);
+  const WorkPolylineCost model{&pg, MechanicalWorkParams{}, 0.01};
   check_polylines(model);
   const double pts[] = {-12, -3, -2, 9, 7, 1, 13, 12};
   double exact = 0;

@@ -23,6 +23,7 @@ using Point2 = std::array<double, 2>;
 struct IntegralObjective : AdditiveCost {
   static constexpr bool kSymmetric = true;
   std::shared_ptr<const kernels::Grid2> map;
+  std::shared_ptr<const kernels::PairGrid2> rank_map;  // map's ranking copy (make_integral_problem sets it)
   double epsilon = 0.01;
   double min_cost = 0.0;  // min of the map, for the heuristic
 
@@ -57,7 +58,7 @@ struct IntegralObjective : AdditiveCost {
   kernels::IntegralStepCost rollout_model() const { return {map.get(), epsilon}; }
   /// CE waypoint ranking: midpoint rule with steps of at most one grid cell.
   kernels::IntegralPolylineCost polyline_model() const {
-    return {map.get(), epsilon, std::min(map->hx(), map->hy())};
+    return {rank_map.get(), epsilon, std::min(map->hx(), map->hy())};
   }
 };
 
@@ -66,6 +67,7 @@ struct IntegralObjective : AdditiveCost {
 struct MechanicalWorkObjective : AdditiveCost {
   static constexpr bool kSymmetric = false;
   std::shared_ptr<const kernels::Grid2> height;
+  std::shared_ptr<const kernels::PairGrid2> rank_height;  // height's ranking copy (make_work_problem sets it)
   kernels::MechanicalWorkParams params;
 
   Cost motion_cost(const Point2& a, const Point2& b) const {
@@ -85,7 +87,7 @@ struct MechanicalWorkObjective : AdditiveCost {
   /// CE waypoint ranking with steps of one grid cell: ten times cheaper than the
   /// 1 cm steps of the edge costs, and the ranking only has to order samples.
   kernels::WorkPolylineCost polyline_model() const {
-    return {height.get(), params, std::min(height->hx(), height->hy())};
+    return {rank_height.get(), params, std::min(height->hx(), height->hy())};
   }
 };
 
@@ -184,6 +186,7 @@ PlaneProblem<O> make_plane_problem(const PlaneScenario& s, O objective) {
 inline IntegralProblem make_integral_problem(const PlaneScenario& s) {
   IntegralObjective o;
   o.map = s.map;
+  o.rank_map = std::make_shared<const kernels::PairGrid2>(*s.map);
   o.epsilon = s.epsilon;
   o.min_cost = s.map->min_value();
   return make_plane_problem(s, std::move(o));
@@ -192,6 +195,7 @@ inline IntegralProblem make_integral_problem(const PlaneScenario& s) {
 inline WorkProblem make_work_problem(const PlaneScenario& s) {
   MechanicalWorkObjective o;
   o.height = s.map;
+  o.rank_height = std::make_shared<const kernels::PairGrid2>(*s.map);
   o.params = s.work;
   o.params.epsilon = s.epsilon;
   return make_plane_problem(s, std::move(o));

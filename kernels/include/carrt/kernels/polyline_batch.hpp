@@ -3,7 +3,8 @@
 // segment of lane l is walked in K_l = ceil(len_l / max_step) equal steps (lanes
 // with fewer steps are masked), so a lane's cost depends on its own polyline
 // only and the batch equals the scalar instantiation. These costs only rank CE
-// samples; the tree's edge costs come from the exact segment kernels.
+// samples, so they read the single-precision PairGrid2 (two gathers per lookup
+// instead of four); the tree's edge costs come from the exact segment kernels.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -17,7 +18,7 @@ namespace carrt::kernels {
 /// Integral cost by the midpoint rule with steps of at most max_step (one grid
 /// cell by default: the error is second order on smooth maps).
 struct IntegralPolylineCost {
-  const Grid2* map;
+  const PairGrid2* map;
   double epsilon;
   double max_step;
   template <class T, class M>
@@ -36,7 +37,7 @@ struct IntegralPolylineCost {
 
 /// Mechanical work with steps of at most max_step (default 1 cm).
 struct WorkPolylineCost {
-  const Grid2* height;
+  const PairGrid2* height;
   MechanicalWorkParams params;
   double max_step;
   template <class T, class M>
