@@ -6,6 +6,7 @@
 #include <cstring>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "carrt/kernels/polyline_batch.hpp"
@@ -208,8 +209,8 @@ void check_polylines(const Model& model) {
 
 TEST(PolylineBatch, IntegralMatchesScalarAndApproximatesExactCost) {
   const Grid2 g = smooth_map(1.0);
-  const PairGrid2 pg(g);
-  const IntegralPolylineCost model{&pg, 0.01, std::min(g.hx(), g.hy())};
+  const auto rank = make_rank_grid(std::make_shared<const Grid2>(g));
+  const IntegralPolylineCost model{rank.get(), 0.01, std::min(g.hx(), g.hy())};
   check_polylines(model);
   // The ranking cost is close to the exact per-cell cost on a smooth map.
   const double pts[] = {-12, -3, -2, 9, 7, 1, 13, 12};
@@ -222,8 +223,8 @@ TEST(PolylineBatch, IntegralMatchesScalarAndApproximatesExactCost) {
 
 TEST(PolylineBatch, WorkMatchesScalarAndApproximatesExactCost) {
   const Grid2 g = smooth_map(2.0);
-  const PairGrid2 pg(g);
-  const WorkPolylineCost model{&pg, MechanicalWorkParams{}, 0.01};
+  const auto rank = make_rank_grid(std::make_shared<const Grid2>(g));
+  const WorkPolylineCost model{rank.get(), MechanicalWorkParams{}, 0.01};
   check_polylines(model);
   const double pts[] = {-12, -3, -2, 9, 7, 1, 13, 12};
   double exact = 0;

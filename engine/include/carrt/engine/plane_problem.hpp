@@ -23,7 +23,7 @@ using Point2 = std::array<double, 2>;
 struct IntegralObjective : AdditiveCost {
   static constexpr bool kSymmetric = true;
   std::shared_ptr<const kernels::Grid2> map;
-  std::shared_ptr<const kernels::PairGrid2> rank_map;  // map's ranking copy (make_integral_problem sets it)
+  std::shared_ptr<const kernels::RankGrid2> rank_map;  // map's ranking copy (make_integral_problem sets it)
   double epsilon = 0.01;
   double min_cost = 0.0;  // min of the map, for the heuristic
 
@@ -67,7 +67,7 @@ struct IntegralObjective : AdditiveCost {
 struct MechanicalWorkObjective : AdditiveCost {
   static constexpr bool kSymmetric = false;
   std::shared_ptr<const kernels::Grid2> height;
-  std::shared_ptr<const kernels::PairGrid2> rank_height;  // height's ranking copy (make_work_problem sets it)
+  std::shared_ptr<const kernels::RankGrid2> rank_height;  // height's ranking copy (make_work_problem sets it)
   kernels::MechanicalWorkParams params;
 
   Cost motion_cost(const Point2& a, const Point2& b) const {
@@ -186,7 +186,7 @@ PlaneProblem<O> make_plane_problem(const PlaneScenario& s, O objective) {
 inline IntegralProblem make_integral_problem(const PlaneScenario& s) {
   IntegralObjective o;
   o.map = s.map;
-  o.rank_map = std::make_shared<const kernels::PairGrid2>(*s.map);
+  o.rank_map = kernels::make_rank_grid(s.map);
   o.epsilon = s.epsilon;
   o.min_cost = s.map->min_value();
   return make_plane_problem(s, std::move(o));
@@ -195,7 +195,7 @@ inline IntegralProblem make_integral_problem(const PlaneScenario& s) {
 inline WorkProblem make_work_problem(const PlaneScenario& s) {
   MechanicalWorkObjective o;
   o.height = s.map;
-  o.rank_height = std::make_shared<const kernels::PairGrid2>(*s.map);
+  o.rank_height = kernels::make_rank_grid(s.map);
   o.params = s.work;
   o.params.epsilon = s.epsilon;
   return make_plane_problem(s, std::move(o));

@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "carrt/kernels/simd.hpp"
@@ -39,11 +41,12 @@ inline double planar_length(double dx, double dy) { return std::sqrt(dx * dx + d
 
 /// A ranking copy of a Grid2 for the CE samples' costs: each 64-bit word holds a
 /// value and its right-hand neighbour in single precision, so a batch bilinear
-/// lookup takes two gathers instead of four (1.6x the lookups per second on
-/// AVX-512, docs/performance.md). The values are scaled by a power of two that
-/// brings the largest |value| below 1, so nothing overflows; a lookup differs
-/// from Grid2's by at most about 2^-24 of the largest |value| (plus underflow
-/// below 2^-126 of it). Never used for a cost the planner reports.
+/// lookup takes two gathers instead of four (the CE waypoint polylines in
+/// 0.52-0.69x the time on AVX-512, docs/performance.md). The values are scaled
+/// by a power of two that brings the largest |value| below 1, so nothing
+/// overflows; a lookup differs from Grid2's by at most 2^-23 of the largest
+/// |value| (plus underflow below 2^-126 of it). Never used for a cost the
+/// planner reports.
 /// Threading: immutable after construction, so any number of threads may read it.
 struct PairGrid2 {
   std::size_t rows = 0;
@@ -53,6 +56,18 @@ struct PairGrid2 {
   std::vector<std::uint64_t> pairs;   // row-major; (value(i,j), value(i,j+1)), the last column repeated
   explicit PairGrid2(const Grid2& g);
 };
+
+/// The grid the CE ranking reads: the pair copy where lanes gather, the map
+/// itself on the x86-64 baseline, whose ranking runs scalar (decoding the
+/// pairs there made BM_Polyline_Scalar 12 % slower, docs/performance.md).
+using RankGrid2 = std::conditional_t<simd::kGathersPay, PairGrid2, Grid2>;
+template <class R = RankGrid2>  // a template, so the branch not taken is not compiled
+std::shared_ptr<const R> make_rank_grid(const std::shared_ptr<const Grid2>& g) {
+  if constexpr (std::is_same_v<R, Grid2>)
+    return g;
+  else
+    return std::make_shared<const R>(*g);
+}
 
 namespace detail {
 /// The cell of (x, y) clamped to the grid, as its lower-left value's index and

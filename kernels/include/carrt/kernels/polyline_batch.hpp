@@ -3,8 +3,9 @@
 // segment of lane l is walked in K_l = ceil(len_l / max_step) equal steps (lanes
 // with fewer steps are masked), so a lane's cost depends on its own polyline
 // only and the batch equals the scalar instantiation. These costs only rank CE
-// samples, so they read the single-precision PairGrid2 (two gathers per lookup
-// instead of four); the tree's edge costs come from the exact segment kernels.
+// samples, so where lanes gather they read the single-precision PairGrid2 (two
+// gathers per lookup instead of four; RankGrid2); the tree's edge costs come
+// from the exact segment kernels.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -18,7 +19,7 @@ namespace carrt::kernels {
 /// Integral cost by the midpoint rule with steps of at most max_step (one grid
 /// cell by default: the error is second order on smooth maps).
 struct IntegralPolylineCost {
-  const PairGrid2* map;
+  const RankGrid2* map;
   double epsilon;
   double max_step;
   template <class T, class M>
@@ -37,7 +38,7 @@ struct IntegralPolylineCost {
 
 /// Mechanical work with steps of at most max_step (default 1 cm).
 struct WorkPolylineCost {
-  const PairGrid2* height;
+  const RankGrid2* height;
   MechanicalWorkParams params;
   double max_step;
   template <class T, class M>
