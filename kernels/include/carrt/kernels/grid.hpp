@@ -42,7 +42,7 @@ inline double planar_length(double dx, double dy) { return std::sqrt(dx * dx + d
 /// A ranking copy of a Grid2 for the CE samples' costs: each 64-bit word holds a
 /// value and its right-hand neighbour in single precision, so a batch bilinear
 /// lookup takes two gathers instead of four (the CE waypoint polylines in
-/// 0.58-0.71x the time on AVX-512, docs/performance.md). The values are scaled
+/// 0.52-0.71x the time on AVX-512, docs/performance.md). The values are scaled
 /// by a power of two that brings the largest |value| below 1, so nothing
 /// overflows; a lookup differs from Grid2's by at most 2^-23 of the largest
 /// |value| (plus underflow below 2^-126 of it). Never used for a cost the
