@@ -16,6 +16,7 @@
 #include "carrt/engine/plane_problem.hpp"
 #include "carrt/engine/planner.hpp"
 #include "carrt/engine/snapshot.hpp"
+#include "carrt/engine/tsan_annotations.hpp"
 #include "carrt/spatial/kd_index.hpp"
 #include "test_support.hpp"
 
@@ -143,7 +144,12 @@ TEST(ParallelReader, EverySnapshotIsAValidPathWithItsExactCost) {
   PlanResult result;
   tbb::task_arena solving(1, 0);  // one worker thread, no slot for this thread
   std::atomic<bool> go{false};  // orders the set-up before the solve for ThreadSanitizer too
+  // The enqueue's hand-over happens inside the uninstrumented libtbb: without this
+  // edge ThreadSanitizer takes the worker's first loads of `go` for races with its
+  // construction.
+  tsan::ForkJoin handoff;
   solving.enqueue([&] {
+    handoff.task_begin();
     while (!go.load(std::memory_order_acquire)) {
     }
     result = solver.solve();
@@ -182,7 +188,12 @@ TEST(ParallelSnapshotBoard, ReadersNeverSeeATornValue) {
   std::atomic<bool> reading{false}, done{false};
   std::atomic<std::uint64_t> reads{0}, torn{0}, backwards{0};
   tbb::task_arena writer(1, 0);  // one worker thread writes; this thread reads
+  // The enqueue's hand-over happens inside the uninstrumented libtbb: without this
+  // edge ThreadSanitizer takes the writer's loads of `reading` for races with its
+  // construction (seen once in CI, 2026-12-14).
+  tsan::ForkJoin handoff;
   writer.enqueue([&] {
+    handoff.task_begin();
     while (!reading.load(std::memory_order_acquire)) {
     }
     for (std::uint64_t i = 1; i <= kPublishes; ++i) {
@@ -291,7 +302,12 @@ TEST(ParallelDeadline, CancelEndsASolveWithItsBestPath) {
   PlanResult result;
   tbb::task_arena solving(1, 0);
   std::atomic<bool> go{false};  // orders the set-up before the solve for ThreadSanitizer too
+  // The enqueue's hand-over happens inside the uninstrumented libtbb: without this
+  // edge ThreadSanitizer takes the worker's first loads of `go` for races with its
+  // construction.
+  tsan::ForkJoin handoff;
   solving.enqueue([&] {
+    handoff.task_begin();
     while (!go.load(std::memory_order_acquire)) {
     }
     result = solver.solve();
