@@ -26,6 +26,24 @@ AxisPiece axis_piece(double a, double d, double tm, double lo, double inv_h, std
   const auto cell = std::min(static_cast<std::size_t>(g_mid), n - 2);
   return {cell, (a - lo) * inv_h - static_cast<double>(cell), d * inv_h};
 }
+
+// The clamped bilinear map along a + t d inside the cell piece [t0, t1], as
+// c0 + c1 t + c2 t^2 (one polynomial per piece, in the segment's own t).
+struct CellQuadratic {
+  double c0, c1, c2;
+};
+
+CellQuadratic cell_quadratic(const Grid2& map, const double a[2], double dx, double dy, double t0, double t1,
+                             double inv_hx, double inv_hy) {
+  const double tm = 0.5 * (t0 + t1);
+  const AxisPiece px = axis_piece(a[0], dx, tm, map.xmin, inv_hx, map.cols);
+  const AxisPiece py = axis_piece(a[1], dy, tm, map.ymin, inv_hy, map.rows);
+  const double* r0 = &map.values[py.cell * map.cols + px.cell];
+  const double* r1 = r0 + map.cols;
+  const double A = r0[0], B = r0[1] - r0[0], C = r1[0] - r0[0], E = r1[1] - r1[0] - r0[1] + r0[0];
+  return {A + B * px.w0 + C * py.w0 + E * px.w0 * py.w0, B * px.sw + C * py.sw + E * (px.w0 * py.sw + py.w0 * px.sw),
+          E * px.sw * py.sw};
+}
 }  // namespace
 
 double line_integral_exact(const Grid2& map, const double a[2], const double b[2]) {
@@ -38,15 +56,7 @@ double line_integral_exact(const Grid2& map, const double a[2], const double b[2
   // Inside one cell the bilinear map along the line is c0 + c1 t + c2 t^2:
   // integrate it in closed form from the cell's four corner values.
   detail::for_each_cell_piece(map, a, b, [&](double t0, double t1) {
-    const double tm = 0.5 * (t0 + t1);
-    const AxisPiece px = axis_piece(a[0], dx, tm, map.xmin, inv_hx, map.cols);
-    const AxisPiece py = axis_piece(a[1], dy, tm, map.ymin, inv_hy, map.rows);
-    const double* r0 = &map.values[py.cell * map.cols + px.cell];
-    const double* r1 = r0 + map.cols;
-    const double A = r0[0], B = r0[1] - r0[0], C = r1[0] - r0[0], E = r1[1] - r1[0] - r0[1] + r0[0];
-    const double c0 = A + B * px.w0 + C * py.w0 + E * px.w0 * py.w0;
-    const double c1 = B * px.sw + C * py.sw + E * (px.w0 * py.sw + py.w0 * px.sw);
-    const double c2 = E * px.sw * py.sw;
+    const auto [c0, c1, c2] = cell_quadratic(map, a, dx, dy, t0, t1, inv_hx, inv_hy);
     const double s1 = t1 + t0, s2 = t1 * t1 + t1 * t0 + t0 * t0;
     sum += (t1 - t0) * (c0 + c1 * s1 * 0.5 + c2 * s2 / 3.0);
   });
@@ -235,14 +245,7 @@ double mechanical_work_segment(const Grid2& height, const MechanicalWorkParams& 
   // linear in k: no bilinear lookups, and no cancellation of two nearly equal
   // heights either.
   detail::for_each_cell_piece(height, a, b, [&](double t0, double t1) {
-    const double tm = 0.5 * (t0 + t1);
-    const AxisPiece px = axis_piece(a[0], dx, tm, height.xmin, inv_hx, height.cols);
-    const AxisPiece py = axis_piece(a[1], dy, tm, height.ymin, inv_hy, height.rows);
-    const double* r0 = &height.values[py.cell * height.cols + px.cell];
-    const double* r1 = r0 + height.cols;
-    const double B = r0[1] - r0[0], C = r1[0] - r0[0], E = r1[1] - r1[0] - r0[1] + r0[0];
-    const double c1 = B * px.sw + C * py.sw + E * (px.w0 * py.sw + py.w0 * px.sw);
-    const double c2 = E * px.sw * py.sw;
+    const auto [c0, c1, c2] = cell_quadratic(height, a, dx, dy, t0, t1, inv_hx, inv_hy);
     const double piece = (t1 - t0) * length;
     const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(piece / p.max_step - 1e-9)));
     const double ds = piece / static_cast<double>(n);
