@@ -3,9 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
 
 #include "carrt/engine/api.hpp"
+#include "carrt/engine/choose_parent.hpp"
 #include "carrt/engine/plane_problem.hpp"
 #include "test_support.hpp"
 
@@ -88,6 +93,61 @@ TEST(CeBlockLayout, CoversEverySampleOnceInBlocksOfAtMostOneBatch) {
   EXPECT_EQ(halves.blocks, 14u);
   EXPECT_EQ(halves.range(6), (std::pair<std::size_t, std::size_t>{48, 50}));
   EXPECT_EQ(halves.range(13), (std::pair<std::size_t, std::size_t>{98, 100}));
+}
+
+// Choose_Parent picks minima one at a time before it sorts: it must return
+// what a walk of the stable sort by total returns, after the same collision
+// checks in the same order, with ties, known-free and known-colliding
+// candidates, all colliding, none at all, and every number of picks.
+TEST(ChooseParent, FirstFreeByTotalMatchesTheStableSortWalk) {
+  struct C {
+    double total;
+    signed char valid;
+  };
+  std::mt19937_64 rng(20261217);
+  std::size_t sorted_walks = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const std::size_t n = rng() % 50;
+    const int levels = 1 + static_cast<int>(rng() % 8);  // few levels: many ties
+    const double p_free = static_cast<double>(rng() % 11) / 10.0;
+    std::vector<C> cand(n);
+    std::vector<bool> free_if_checked(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      cand[i].total = static_cast<double>(rng() % levels) + (rng() % 4 == 0 ? std::numeric_limits<double>::infinity() : 0.0);
+      const auto state = rng() % 6;
+      cand[i].valid = state == 0 ? 0 : state == 1 ? 1 : -1;
+      free_if_checked[i] = static_cast<double>(rng() % 1000) < 1000.0 * p_free;
+    }
+    std::vector<C> ref = cand;
+    std::vector<std::size_t> ref_order(n), ref_checks;
+    std::iota(ref_order.begin(), ref_order.end(), std::size_t{0});
+    std::stable_sort(ref_order.begin(), ref_order.end(),
+                     [&](std::size_t a, std::size_t b) { return ref[a].total < ref[b].total; });
+    std::size_t expected = n;
+    for (const std::size_t i : ref_order) {
+      if (ref[i].valid < 0) {
+        ref_checks.push_back(i);
+        ref[i].valid = free_if_checked[i] ? 1 : 0;
+      }
+      if (ref[i].valid) {
+        expected = i;
+        break;
+      }
+    }
+    for (const int picks : {0, 1, 4, 64}) {
+      std::vector<C> got = cand;
+      std::vector<std::size_t> order, checks;
+      const std::size_t chosen = first_free_by_total(got, order, picks, [&](std::size_t i) {
+        checks.push_back(i);
+        return static_cast<bool>(free_if_checked[i]);
+      });
+      ASSERT_EQ(chosen, expected) << "trial " << trial << " picks " << picks;
+      ASSERT_EQ(checks, ref_checks) << "trial " << trial << " picks " << picks;
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(got[i].valid, ref[i].valid) << "trial " << trial;
+      if (picks == 4 && !order.empty()) ++sorted_walks;
+    }
+  }
+  EXPECT_GT(sorted_walks, 100u) << sorted_walks;  // four picks collided and the sort ran
 }
 
 TEST(TreeInvariants, CarrtKeepsExtraBranchesInTe) {

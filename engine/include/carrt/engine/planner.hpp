@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "carrt/engine/ce_sampling.hpp"
+#include "carrt/engine/choose_parent.hpp"
 #include "carrt/engine/cost.hpp"
 #include "carrt/engine/errors.hpp"
 #include "carrt/engine/profile.hpp"
@@ -809,7 +810,9 @@ class Planner {
       if (!fresh.empty()) return;
     }
     // Same candidates (or a subset) at the same costs: the speculation's order,
-    // restricted to the kept ones, is the sorted order.
+    // restricted to the kept ones, is the sorted order. (Symmetric costs pick
+    // their parent without a sorted order.)
+    if constexpr (Problem::Objective::kSymmetric) return;
     if (!same_costs) return;
     c.s.order.clear();
     for (const auto i : memo->order)
@@ -852,14 +855,14 @@ class Planner {
       for (std::size_t k = 0; k < unknown.size(); ++k) cand[unknown[k]].edge = edges[k];
     }
     for (auto& cd : cand) cd.total = cd.cost + cd.edge;
-    sort_candidates(c.s);
-    for (const std::size_t i : c.s.order) {
-      Candidate& cd = cand[i];
-      if (cd.valid < 0) cd.valid = collision_free(c, *cd.p, x_new) ? 1 : 0;
-      if (cd.valid) return i;
-    }
-    return cand.size();
+    return first_free_by_total(cand, c.s.order, kPicksBeforeSort,
+                               [&](std::size_t i) { return collision_free(c, *cand[i].p, x_new); });
   }
+  /// Minima picked before Choose_Parent sorts its candidates (first_free_by_total).
+  /// carrt-w, seed 1, 3 000 iterations: the first pick was free for 98 % of the
+  /// insertion points on shared p1o-s1 and p1o-s2 and 93 % on the 10-D p3-s2-2arm;
+  /// 0.3-0.4 % got to the sort.
+  static constexpr int kPicksBeforeSort = 4;
 
   /// For a direction-dependent cost (mechanical work): candidates in increasing
   /// order of Cost(u) + heuristic(u, x_new), a lower bound of their cost-to-come
