@@ -230,6 +230,52 @@ std::size_t run_step_limit(int argc, char** argv) {
 
 }  // namespace
 
+// (c) BM_NearOrder_*: putting a Near result of n points (random distances and
+// ids, an eighth of them tied) into the canonical (distance, id) order, with
+// std::sort and closer (the former emit_sorted) and with emit_sorted itself
+// (insertion sort up to detail::kInsertionSortMax points). Four runs on
+// 2026-12-17, std::sort / emit_sorted: 10 points 37-63 / 36-61 ns, 43 points
+// 822-977 / 428-702 ns, 64 points 1 822-2 175 / 1 158-1 947 ns.
+std::vector<std::vector<carrt::spatial::detail::Match>> near_sets(std::size_t n) {
+  carrt::kernels::Rng rng(11);
+  std::vector<std::vector<carrt::spatial::detail::Match>> sets(256);
+  for (auto& m : sets)
+    for (std::size_t i = 0; i < n; ++i)
+      m.emplace_back(static_cast<std::size_t>(rng.uniform(0, 1e5)),
+                     rng.uniform(0, 1) < 0.125 ? 0.5 : rng.uniform(0, 1));
+  return sets;
+}
+
+void BM_NearOrder_StdSort(benchmark::State& state) {
+  const auto sets = near_sets(static_cast<std::size_t>(state.range(0)));
+  std::vector<carrt::spatial::detail::Match> m;
+  std::vector<std::uint32_t> out;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    m = sets[k++ % sets.size()];
+    std::sort(m.begin(), m.end(), carrt::spatial::detail::closer);
+    out.clear();
+    for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_NearOrder_StdSort)->Arg(10)->Arg(43)->Arg(64);
+
+void BM_NearOrder_EmitSorted(benchmark::State& state) {
+  const auto sets = near_sets(static_cast<std::size_t>(state.range(0)));
+  std::vector<carrt::spatial::detail::Match> m;
+  std::vector<std::uint32_t> out;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    m = sets[k++ % sets.size()];
+    carrt::spatial::detail::emit_sorted(m, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_NearOrder_EmitSorted)->Arg(10)->Arg(43)->Arg(64);
+
 int main(int argc, char** argv) {
   const std::size_t step_limit = run_step_limit(argc, argv);
   benchmark::Initialize(&argc, argv);

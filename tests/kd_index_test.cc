@@ -179,5 +179,29 @@ TEST(ForestIndexScratch, HoldsEachResultWithItsSquaredDistance) {
   }
 }
 
+// Near results are sorted by insertion up to kInsertionSortMax points and by
+// std::sort beyond: the same order either way, ties (equal distances) broken by id.
+TEST(EmitSorted, InsertionSortGivesTheCanonicalOrder) {
+  kernels::Rng rng(29);
+  for (int trial = 0; trial < 600; ++trial) {
+    const auto n = static_cast<std::size_t>(trial % (detail::kInsertionSortMax + 8));
+    std::vector<detail::Match> m;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d2 = trial % 3 == 0 ? std::floor(rng.uniform(0, 4)) : rng.uniform(0, 1e3);  // ties / none
+      m.emplace_back(static_cast<std::size_t>(rng.uniform(0, 4e9)), d2);
+    }
+    if (trial % 50 == 7 && n > 0) m[n / 2].second = -0.0;  // equal to +0.0: a tie
+    std::vector<detail::Match> expected = m;
+    std::sort(expected.begin(), expected.end(), [](const detail::Match& a, const detail::Match& b) {
+      return a.second < b.second || (a.second == b.second && a.first < b.first);
+    });
+    std::vector<std::uint32_t> out;
+    detail::emit_sorted(m, out);
+    ASSERT_EQ(m, expected) << "trial " << trial << " n " << n;
+    ASSERT_EQ(out.size(), n);
+    for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(out[i], expected[i].first);
+  }
+}
+
 }  // namespace
 }  // namespace carrt::spatial

@@ -42,10 +42,24 @@ struct Closer {
 };
 inline constexpr Closer closer{};
 
+/// Near sets of up to this many points are sorted by insertion.
+inline constexpr std::size_t kInsertionSortMax = 64;
+
 /// Sorts `matches` (whose .first already holds arena ids) canonically and
-/// writes the ids to `out`.
+/// writes the ids to `out`. A Near set holds a few dozen points, where an
+/// insertion sort beats std::sort (BM_NearOrder_*, four runs: 1.4-1.9x at 43
+/// points, 1.1-1.6x at 64, level at 10); the comparison is the same, so is the order.
 inline void emit_sorted(std::vector<Match>& matches, std::vector<std::uint32_t>& out) {
-  std::sort(matches.begin(), matches.end(), closer);
+  if (matches.size() <= kInsertionSortMax) {
+    for (std::size_t i = 1; i < matches.size(); ++i) {
+      const Match x = matches[i];
+      std::size_t j = i;
+      for (; j > 0 && closer(x, matches[j - 1]); --j) matches[j] = matches[j - 1];
+      matches[j] = x;
+    }
+  } else {
+    std::sort(matches.begin(), matches.end(), closer);
+  }
   out.clear();
   for (const auto& m : matches) out.push_back(static_cast<std::uint32_t>(m.first));
 }
