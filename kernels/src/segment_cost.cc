@@ -33,7 +33,7 @@ struct CellQuadratic {
   double c0, c1, c2;
 };
 
-CellQuadratic cell_quadratic(const Grid2& map, const double a[2], double dx, double dy, double t0, double t1,
+[[gnu::always_inline]] inline CellQuadratic cell_quadratic(const Grid2& map, const double a[2], double dx, double dy, double t0, double t1,
                              double inv_hx, double inv_hy) {
   const double tm = 0.5 * (t0 + t1);
   const AxisPiece px = axis_piece(a[0], dx, tm, map.xmin, inv_hx, map.cols);
