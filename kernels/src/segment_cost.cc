@@ -33,8 +33,11 @@ struct CellQuadratic {
   double c0, c1, c2;
 };
 
-[[gnu::always_inline]] inline CellQuadratic cell_quadratic(const Grid2& map, const double a[2], double dx, double dy, double t0, double t1,
-                             double inv_hx, double inv_hy) {
+// Always inlined: left to GCC it stayed a call per cell piece, and the scalar
+// kernels took 5-20 % longer (docs/performance.md, edge costs).
+[[gnu::always_inline]] inline CellQuadratic cell_quadratic(const Grid2& map, const double a[2], double dx,
+                                                           double dy, double t0, double t1, double inv_hx,
+                                                           double inv_hy) {
   const double tm = 0.5 * (t0 + t1);
   const AxisPiece px = axis_piece(a[0], dx, tm, map.xmin, inv_hx, map.cols);
   const AxisPiece py = axis_piece(a[1], dy, tm, map.ymin, inv_hy, map.rows);
