@@ -246,33 +246,31 @@ std::vector<std::vector<carrt::spatial::detail::Match>> near_sets(std::size_t n)
   return sets;
 }
 
-void BM_NearOrder_StdSort(benchmark::State& state) {
+template <class Sort>
+void near_order(benchmark::State& state, Sort&& sort) {
   const auto sets = near_sets(static_cast<std::size_t>(state.range(0)));
   std::vector<carrt::spatial::detail::Match> m;
   std::vector<std::uint32_t> out;
   std::size_t k = 0;
   for (auto _ : state) {
     m = sets[k++ % sets.size()];
-    std::sort(m.begin(), m.end(), carrt::spatial::detail::closer);
-    out.clear();
-    for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
+    sort(m, out);
     benchmark::DoNotOptimize(out.data());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
+
+void BM_NearOrder_StdSort(benchmark::State& state) {
+  near_order(state, [](auto& m, auto& out) {
+    std::sort(m.begin(), m.end(), carrt::spatial::detail::closer);
+    out.clear();
+    for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
+  });
+}
 BENCHMARK(BM_NearOrder_StdSort)->Arg(10)->Arg(43)->Arg(64);
 
 void BM_NearOrder_EmitSorted(benchmark::State& state) {
-  const auto sets = near_sets(static_cast<std::size_t>(state.range(0)));
-  std::vector<carrt::spatial::detail::Match> m;
-  std::vector<std::uint32_t> out;
-  std::size_t k = 0;
-  for (auto _ : state) {
-    m = sets[k++ % sets.size()];
-    carrt::spatial::detail::emit_sorted(m, out);
-    benchmark::DoNotOptimize(out.data());
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+  near_order(state, [](auto& m, auto& out) { carrt::spatial::detail::emit_sorted(m, out); });
 }
 BENCHMARK(BM_NearOrder_EmitSorted)->Arg(10)->Arg(43)->Arg(64);
 

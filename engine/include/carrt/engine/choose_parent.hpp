@@ -14,6 +14,17 @@ namespace carrt {
 /// sorted into `order` only after `picks` of them collided. Either way check()
 /// is called on the same candidates in the same order as in a walk of the
 /// stable sort by total, so the answer and the collision checks are the same.
+/// `order` = the positions of `cand` sorted by total, ties by position (the
+/// order of a stable sort, without its heap buffer).
+template <class C>
+void sort_by_total(const std::vector<C>& cand, std::vector<std::size_t>& order) {
+  order.resize(cand.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return cand[a].total < cand[b].total || (cand[a].total == cand[b].total && a < b);
+  });
+}
+
 template <class C, class Check>
 std::size_t first_free_by_total(std::vector<C>& cand, std::vector<std::size_t>& order, int picks, Check&& check) {
   const std::size_t n = cand.size();
@@ -25,11 +36,7 @@ std::size_t first_free_by_total(std::vector<C>& cand, std::vector<std::size_t>& 
     if (cand[best].valid < 0) cand[best].valid = check(best) ? 1 : 0;
     if (cand[best].valid) return best;
   }
-  order.resize(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return cand[a].total < cand[b].total || (cand[a].total == cand[b].total && a < b);
-  });
+  sort_by_total(cand, order);
   for (const std::size_t i : order) {
     if (cand[i].valid < 0) cand[i].valid = check(i) ? 1 : 0;
     if (cand[i].valid) return i;

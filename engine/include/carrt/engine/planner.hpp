@@ -767,11 +767,16 @@ class Planner {
     first.v = nearest;
     first.p = &tree_.pos[nearest];
     first.cost = tree_.cost[nearest];
+    // Symmetric costs pick their parent without a sorted order, so only
+    // direction-dependent ones track whether the speculation's order still holds.
+    constexpr bool kReuseOrder = !Problem::Objective::kSymmetric;
     bool same_costs = first.cost == memo->cand[0].cost;
     cand.push_back(first);
     auto& kept = c.s.kept;
-    kept.assign(memo->cand.size(), kNoIndex);
-    kept[0] = 0;
+    if constexpr (kReuseOrder) {
+      kept.assign(memo->cand.size(), kNoIndex);
+      kept[0] = 0;
+    }
     if (kind_ != PlannerKind::Rrt) {
       auto scope = c.prof.continue_scope(Phase::Near);
       const double r = near_radius();
@@ -802,18 +807,18 @@ class Planner {
         while (f < fresh.size() && fresh[f].first < d2) push_fresh();
         cd.p = &tree_.pos[cd.v];
         cd.cost = live_cost(cd);
-        same_costs &= cd.cost == memo->cand[i].cost;
-        kept[i] = cand.size();
+        if constexpr (kReuseOrder) {
+          same_costs &= cd.cost == memo->cand[i].cost;
+          kept[i] = cand.size();
+        }
         cand.push_back(cd);
       }
       while (f < fresh.size()) push_fresh();
       if (!fresh.empty()) return;
     }
     // Same candidates (or a subset) at the same costs: the speculation's order,
-    // restricted to the kept ones, is the sorted order. (Symmetric costs pick
-    // their parent without a sorted order.)
-    if constexpr (Problem::Objective::kSymmetric) return;
-    if (!same_costs) return;
+    // restricted to the kept ones, is the sorted order.
+    if (!kReuseOrder || !same_costs) return;
     c.s.order.clear();
     for (const auto i : memo->order)
       if (kept[i] != kNoIndex) c.s.order.push_back(kept[i]);
@@ -901,12 +906,9 @@ class Planner {
       s.order_ready = false;
       return;
     }
-    s.order.resize(s.cand.size());
-    for (std::size_t i = 0; i < s.order.size(); ++i) s.order[i] = i;
-    std::sort(s.order.begin(), s.order.end(), [&](std::size_t a, std::size_t b) {
-      return s.cand[a].total < s.cand[b].total || (s.cand[a].total == s.cand[b].total && a < b);
-    });
+    sort_by_total(s.cand, s.order);
   }
+
 
   /// Lines 10-23 of Algorithm 3 (into_t) or 5-10 of Algorithm 4.
   void rewire(Ctx& c, std::uint32_t v, std::size_t chosen, bool into_t) {
