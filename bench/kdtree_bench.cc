@@ -233,9 +233,9 @@ std::size_t run_step_limit(int argc, char** argv) {
 // (c) BM_NearOrder_*: putting a Near result of n points (random distances and
 // ids, an eighth of them tied) into the canonical (distance, id) order, with
 // std::sort and closer (the former emit_sorted) and with emit_sorted itself
-// (insertion sort up to detail::kInsertionSortMax points). Four runs on
-// 2026-12-17, std::sort / emit_sorted: 10 points 37-63 / 36-61 ns, 43 points
-// 822-977 / 428-702 ns, 64 points 1 822-2 175 / 1 158-1 947 ns.
+// (insertion sort up to detail::kInsertionSortMax points). Three runs on
+// 2026-12-17, std::sort / emit_sorted: 10 points 35-54 / 34-35 ns, 43 points
+// 747-815 / 424-468 ns (1.6-1.9x), 64 points 1 718-1 722 / 1 204-1 506 ns (1.1-1.4x).
 std::vector<std::vector<carrt::spatial::detail::Match>> near_sets(std::size_t n) {
   carrt::kernels::Rng rng(11);
   std::vector<std::vector<carrt::spatial::detail::Match>> sets(256);

@@ -47,8 +47,8 @@ inline constexpr std::size_t kInsertionSortMax = 64;
 
 /// Sorts `matches` (whose .first already holds arena ids) canonically and
 /// writes the ids to `out`. A Near set holds a few dozen points, where an
-/// insertion sort beats std::sort (BM_NearOrder_*, four runs: 1.4-1.9x at 43
-/// points, 1.1-1.6x at 64, level at 10); the comparison is the same, so is the order.
+/// insertion sort beats std::sort (BM_NearOrder_*, three runs: 1.6-1.9x at 43
+/// points, 1.1-1.4x at 64, level at 10); the comparison is the same, so is the order.
 inline void emit_sorted(std::vector<Match>& matches, std::vector<std::uint32_t>& out) {
   if (matches.size() <= kInsertionSortMax) {
     for (std::size_t i = 1; i < matches.size(); ++i) {
