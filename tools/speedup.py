@@ -18,6 +18,9 @@ prints the median times. On a shared or virtual machine the cores need not be
 equally fast, nor as fast with all of them busy as with one; threads sharing
 the work can at best gain fast_alone * sum(1 / t_all_busy) over one thread on
 the fastest core, which is printed as the ceiling to read the ratio against.
+Unpinned, a one-thread solve runs wherever the scheduler puts it, so a slow
+core inflates the ratio; --pin-one runs the one-thread solves on the core the
+first check found fastest, the case the ceiling assumes.
 """
 import argparse
 import json
@@ -57,9 +60,12 @@ def plan_cmd(carrt, scenario, planner, seed, threads, budget, out, iterations=No
     return cmd + ["--iterations", str(iterations)] if iterations else cmd
 
 
-def run(carrt, scenario, planner, seed, threads, budget):
+def run(carrt, scenario, planner, seed, threads, budget, core=None):
+    """One solve; pinned to `core` when it is not None."""
+    pin = (lambda: os.sched_setaffinity(0, {core})) if core is not None else None
     with tempfile.NamedTemporaryFile(suffix=".json") as f:
-        subprocess.run(plan_cmd(carrt, scenario, planner, seed, threads, budget, f.name), check=True)
+        subprocess.run(plan_cmd(carrt, scenario, planner, seed, threads, budget, f.name), check=True,
+                       preexec_fn=pin)
         return json.load(open(f.name))
 
 
@@ -124,9 +130,19 @@ def main():
     ap.add_argument("--core-check", type=int, default=0, metavar="N",
                     help="time a fixed one-thread solve N times on each core alone and on all at once, before and after (0: off)")
     ap.add_argument("--core-check-iterations", type=int, default=2000, help="iterations of the core check's solve")
+    ap.add_argument("--pin-one", action="store_true",
+                    help="run the one-thread solves pinned to the core the first core check found fastest alone "
+                         "(needs --core-check), so the ratio is against one thread at its best")
     a = ap.parse_args()
+    if a.pin_one and a.core_check <= 0:
+        ap.error("--pin-one needs --core-check N")
+    one_core = None
     if a.core_check > 0:
-        print_core_check("before", core_times(a.carrt, a.scenarios[0], a.planner, a.core_check_iterations, a.core_check))
+        before = core_times(a.carrt, a.scenarios[0], a.planner, a.core_check_iterations, a.core_check)
+        print_core_check("before", before)
+        if a.pin_one:
+            one_core = min(before[0], key=before[0].get)
+            print(f"one-thread solves pinned to core {one_core}", flush=True)
     table = ref_table(a.ref)
     ref_dir = os.path.realpath(os.path.dirname(a.ref)) if a.ref else None
     head = "| scenario | c_ref | " + " | ".join(f"t to {a.gap:.0%}, {t} thr" for t in a.threads)
@@ -145,7 +161,7 @@ def main():
         # machine hits both sides of the ratio alike.
         for seed in range(1, a.seeds + 1):
             for t in a.threads:
-                r = run(a.carrt, scen, a.planner, seed, t, a.budget)
+                r = run(a.carrt, scen, a.planner, seed, t, a.budget, one_core if t == 1 else None)
                 hit = [e["t"] for e in r["trace"] if e["cost"] <= target]
                 reach[t].append(hit[0] if hit else math.inf)
                 rates[t].append(r["stats"]["iterations"] / r["stats"]["time_s"])

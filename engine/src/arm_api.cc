@@ -29,7 +29,7 @@ PlanResult plan(const ArmScenario& scenario, PlannerKind kind, const PlannerSett
   scenario.validate();
   if (kind == PlannerKind::CarrtM)
     throw InputError("planner 'carrt-m' (unicycle motion primitives) does not apply to arm scenario '" +
-                     scenario.name + "'; use rrt, rrtstar or carrt-w");
+                     scenario.name + "'; use rrt, rrtstar, carrt-w, scerrt or tcerrt");
   return with_arm_problem(scenario, [&](const auto& problem) {
     Planner<std::decay_t<decltype(problem)>> planner(problem, kind, settings);
     return planner.solve();
