@@ -19,7 +19,8 @@ using kernels::ArmSide;
 
 std::vector<std::array<double, 10>> random_states(std::size_t n) {
   kernels::Rng rng(5);
-  const auto r = kernels::nao_arm_limits(ArmSide::Right), l = kernels::nao_arm_limits(ArmSide::Left);
+  const auto r = kernels::nao_arm_limits(ArmSide::Right),
+             l = kernels::nao_arm_limits(ArmSide::Left);
   std::vector<std::array<double, 10>> out(n);
   for (auto& q : out)
     for (std::size_t j = 0; j < 5; ++j) {
@@ -46,8 +47,10 @@ void BM_ArmEdgeEnergy(benchmark::State& state) {
   std::vector<std::array<double, 10>> to(qs.size());
   for (std::size_t k = 0; k < qs.size(); ++k) {
     double d = 0;
-    for (std::size_t j = 0; j < 10; ++j) d += (qs[(k + 1) & 255][j] - qs[k][j]) * (qs[(k + 1) & 255][j] - qs[k][j]);
-    for (std::size_t j = 0; j < 10; ++j) to[k][j] = qs[k][j] + (qs[(k + 1) & 255][j] - qs[k][j]) * 0.5 / std::sqrt(d);
+    for (std::size_t j = 0; j < 10; ++j)
+      d += (qs[(k + 1) & 255][j] - qs[k][j]) * (qs[(k + 1) & 255][j] - qs[k][j]);
+    for (std::size_t j = 0; j < 10; ++j)
+      to[k][j] = qs[k][j] + (qs[(k + 1) & 255][j] - qs[k][j]) * 0.5 / std::sqrt(d);
   }
   const ArmSide sides[2] = {ArmSide::Right, ArmSide::Left};
   kernels::ArmEnergyParams p;
@@ -106,7 +109,8 @@ void BM_ArmMotionFree(benchmark::State& state) {
     benchmark::DoNotOptimize(f);
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
-  state.counters["free_share"] = static_cast<double>(n_free) / static_cast<double>(state.iterations());
+  state.counters["free_share"] =
+      static_cast<double>(n_free) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_ArmMotionFree)->Arg(0)->Arg(1);
 

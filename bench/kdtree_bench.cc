@@ -85,7 +85,8 @@ std::unique_ptr<Index> filled_index(const Points<D>& pts) {
 constexpr std::size_t kQueries = 1024;  // cycled, so the loop touches no allocation
 
 template <class Index, int D>
-void query_benchmark(benchmark::State& state, const Index& index, const Points<D>& queries, bool radius) {
+void query_benchmark(benchmark::State& state, const Index& index, const Points<D>& queries,
+                     bool radius) {
   const double r = near_radius<D>(index.size());
   std::vector<std::uint32_t> out;
   std::size_t qi = 0, found = 0;
@@ -101,7 +102,9 @@ void query_benchmark(benchmark::State& state, const Index& index, const Points<D
     }
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
-  if (radius) state.counters["neighbours"] = static_cast<double>(found) / static_cast<double>(state.iterations());
+  if (radius)
+    state.counters["neighbours"] =
+        static_cast<double>(found) / static_cast<double>(state.iterations());
 }
 
 template <class Index, int D>
@@ -116,10 +119,11 @@ void register_queries(const char* variant, const std::shared_ptr<const Points<D>
   };
   const std::size_t n = pts->size();
   for (const bool radius : {true, false})
-    benchmark::RegisterBenchmark(bench_name(radius ? "BM_Radius" : "BM_Nearest", D, n, variant).c_str(),
-                                 [index, queries, radius](benchmark::State& state) {
-                                   query_benchmark<Index, D>(state, index(), *queries, radius);
-                                 });
+    benchmark::RegisterBenchmark(
+        bench_name(radius ? "BM_Radius" : "BM_Nearest", D, n, variant).c_str(),
+        [index, queries, radius](benchmark::State& state) {
+          query_benchmark<Index, D>(state, index(), *queries, radius);
+        });
 }
 
 template <int D>
@@ -139,9 +143,9 @@ void register_query_benchmarks() {
 
 template <int D>
 struct RunFixture {
-  std::size_t steps = 0;  // n, or fewer in a smoke run
-  Points<D> points;   // inserted in order, like the planner's new vertices
-  Points<D> samples;  // one query point per step, like x_rand
+  std::size_t steps = 0;      // n, or fewer in a smoke run
+  Points<D> points;           // inserted in order, like the planner's new vertices
+  Points<D> samples;          // one query point per step, like x_rand
   std::vector<double> radii;  // near_radius after each insert, precomputed so it costs nobody
   // The static tree holds all n points from the start, so its ball is shrunk
   // by ((i + 1) / n)^(1/d) to hold as many points on average as the
@@ -162,8 +166,10 @@ void planner_run(benchmark::State& state, const RunFixture<D>& fx) {
   std::size_t found = 0;
   for (auto _ : state) {
     std::unique_ptr<Index> index;
-    if constexpr (kStatic) index = filled_index<Index, D>(fx.points);
-    else index = std::make_unique<Index>(fx.points);
+    if constexpr (kStatic)
+      index = filled_index<Index, D>(fx.points);
+    else
+      index = std::make_unique<Index>(fx.points);
     for (std::size_t i = 0; i < n; ++i) {
       if constexpr (!kStatic) index->insert(static_cast<std::uint32_t>(i));
       sink += index->nearest(fx.samples[i].data());
@@ -178,7 +184,8 @@ void planner_run(benchmark::State& state, const RunFixture<D>& fx) {
   const auto steps = static_cast<double>(state.iterations()) * static_cast<double>(n);
   state.SetItemsProcessed(static_cast<std::int64_t>(steps));
   state.counters["neighbours"] = static_cast<double>(found) / steps;
-  if constexpr (!kStatic && requires(Index& x) { x.built_size(); }) state.counters["mean_tail"] = tail_sum / steps;
+  if constexpr (!kStatic && requires(const Index& x) { x.built_size(); })
+    state.counters["mean_tail"] = tail_sum / steps;
   if (n < fx.points.size()) state.SetLabel("smoke: first " + std::to_string(n) + " steps only");
 }
 

@@ -1,6 +1,7 @@
 // Kernel throughput: unicycle rollouts (scalar reference vs SIMD batch, one
 // thread vs all), edge costs (fixed 0.01 steps vs exact per cell, scalar and
-// batch; mechanical work sampled vs per-cell quadratic) and CE waypoint polylines (scalar vs batch), on a shipped P1 map.
+// batch; mechanical work sampled vs per-cell quadratic) and CE waypoint polylines (scalar vs
+// batch), on a shipped P1 map.
 #include <benchmark/benchmark.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -61,7 +62,9 @@ void BM_Rollout_Scalar(benchmark::State& state) {
       cost[i] = kernels::rollout_unicycle(
           up, -10, -10, set.theta[i], &set.prim[i * 2 * kPrimitives], kPrimitives,
           [&](double a, double b, double c, double d) { return p.objective.step_cost(a, b, c, d); },
-          [&](double x, double y) { return p.valid({x, y}); });
+          [&](double x, double y) {
+            return p.valid({x, y});
+          });
     benchmark::DoNotOptimize(cost.data());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
@@ -72,8 +75,9 @@ void rollout_block(const RolloutSet& set, std::size_t begin, std::size_t count, 
   std::array<const double*, kLanes> prim{};
   std::array<double, kLanes> ex{}, ey{};
   for (std::size_t l = 0; l < count; ++l) prim[l] = &set.prim[(begin + l) * 2 * kPrimitives];
-  kernels::rollout_unicycle_batch(robot(), -10, -10, &set.theta[begin], prim.data(), count, kPrimitives,
-                                  p.feasibility, p.objective.rollout_model(), cost + begin, ex.data(), ey.data());
+  kernels::rollout_unicycle_batch(robot(), -10, -10, &set.theta[begin], prim.data(), count,
+                                  kPrimitives, p.feasibility, p.objective.rollout_model(),
+                                  cost + begin, ex.data(), ey.data());
 }
 
 void BM_Rollout_Batch(benchmark::State& state) {
@@ -81,7 +85,8 @@ void BM_Rollout_Batch(benchmark::State& state) {
   const RolloutSet set(n);
   std::vector<double> cost(n);
   for (auto _ : state) {
-    for (std::size_t b = 0; b < n; b += kLanes) rollout_block(set, b, std::min(kLanes, n - b), cost.data());
+    for (std::size_t b = 0; b < n; b += kLanes)
+      rollout_block(set, b, std::min(kLanes, n - b), cost.data());
     benchmark::DoNotOptimize(cost.data());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
@@ -129,7 +134,8 @@ double fixed_step_error(const Segments& s, std::size_t steps) {
   for (std::size_t i = 0; i < s.ax.size(); ++i) {
     const double a[2] = {s.ax[i], s.ay[i]}, b[2] = {s.bx[i], s.by[i]};
     const double exact = kernels::line_integral_exact(map(), a, b);
-    worst = std::fmax(worst, std::abs(kernels::line_integral_midpoint(map(), a, b, steps) - exact) / exact);
+    worst = std::fmax(
+        worst, std::abs(kernels::line_integral_midpoint(map(), a, b, steps) - exact) / exact);
   }
   return worst;
 }
@@ -190,7 +196,8 @@ const WorkProblem& work_problem() {
   return p;
 }
 
-template <double (*Edge)(const kernels::Grid2&, const kernels::MechanicalWorkParams&, const double*, const double*)>
+template <double (*Edge)(const kernels::Grid2&, const kernels::MechanicalWorkParams&, const double*,
+                         const double*)>
 void BM_WorkEdge(benchmark::State& state) {
   const Segments s;
   const auto& o = work_problem().objective;
@@ -223,7 +230,8 @@ void BM_Polyline_Scalar(benchmark::State& state) {
   const auto model = problem().objective.polyline_model();
   std::vector<double> out(100);
   for (auto _ : state) {
-    for (std::size_t i = 0; i < 100; ++i) out[i] = kernels::polyline_cost(model, &p.pts[i * 16], Polylines::kPoints);
+    for (std::size_t i = 0; i < 100; ++i)
+      out[i] = kernels::polyline_cost(model, &p.pts[i * 16], Polylines::kPoints);
     benchmark::DoNotOptimize(out.data());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * 100));

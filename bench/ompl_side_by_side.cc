@@ -205,8 +205,8 @@ std::uint64_t as_count(const std::function<std::string()>& f) {
 }
 
 template <class P>
-JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario, const carrt::bench::Suite& suite,
-                 const JobKey& key) {
+JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario,
+                 const carrt::bench::Suite& suite, const JobKey& key) {
   const carrt::PlannerSettings cs = carrt::bench::planner_settings(suite, key.planner);
   auto space = std::make_shared<ob::RealVectorStateSpace>(2);
   ob::RealVectorBounds bounds(2);
@@ -341,8 +341,9 @@ JobOutput run_ompl_job(const carrt::bench::PreparedScenario& ps, const carrt::be
                        const JobKey& key) {
   const auto* plane = std::get_if<carrt::PlaneScenario>(&ps.scenario);
   if (!plane)
-    throw carrt::InputError("job " + key.str() + ": scenario '" + ps.name +
-                            "' is a joint-space (arm) scenario; the OMPL planners run on 2-D scenarios only");
+    throw carrt::InputError(
+        "job " + key.str() + ": scenario '" + ps.name +
+        "' is a joint-space (arm) scenario; the OMPL planners run on 2-D scenarios only");
   if (plane->cost_type == carrt::CostType::Integral)
     return run_on(carrt::make_integral_problem(*plane), *plane, suite, key);
   return run_on(carrt::make_work_problem(*plane), *plane, suite, key);

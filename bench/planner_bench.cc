@@ -25,7 +25,8 @@ void run_planner(benchmark::State& state, carrt::PlannerKind kind, unsigned thre
     iterations += r.stats.iterations;
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(iterations));
-  state.counters["iterations/s"] = benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
+  state.counters["iterations/s"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
 }
 
 void BM_Plan_RrtStar(benchmark::State& state) { run_planner(state, carrt::PlannerKind::RrtStar); }
@@ -55,9 +56,21 @@ void BM_Threads_CarrtW(benchmark::State& state) {
 void BM_Threads_CarrtM(benchmark::State& state) {
   run_planner(state, carrt::PlannerKind::CarrtM, static_cast<unsigned>(state.range(2)));
 }
-BENCHMARK(BM_Threads_RrtStar)->Args({20000, 0, 1})->Args({20000, 0, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Threads_CarrtW)->Args({20000, 0, 1})->Args({20000, 0, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Threads_CarrtM)->Args({20000, 0, 1})->Args({20000, 0, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Threads_RrtStar)
+    ->Args({20000, 0, 1})
+    ->Args({20000, 0, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Threads_CarrtW)
+    ->Args({20000, 0, 1})
+    ->Args({20000, 0, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Threads_CarrtM)
+    ->Args({20000, 0, 1})
+    ->Args({20000, 0, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 // The CE-heavy start of a CARRT* solve, where its time to 5 % of c_ref falls
 // (54-1 737 iterations on p1o-s2, seeds 1-5): the first `iterations`
@@ -78,9 +91,14 @@ void BM_Start_CarrtW(benchmark::State& state) {
       iterations += r.stats.iterations;
     }
   }
-  state.counters["iterations/s"] = benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
+  state.counters["iterations/s"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Start_CarrtW)->Args({300, 1})->Args({300, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Start_CarrtW)
+    ->Args({300, 1})
+    ->Args({300, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 // One CE_Extend (waypoint primitives, default N_t = 100, N_iter = 10) across
 // p1-s1, on 1 and 2 workers (Args: threads): the start of a CARRT* solve is
@@ -99,7 +117,8 @@ void BM_CeExtend(benchmark::State& state) {
     benchmark::DoNotOptimize(out.cost);
     samples += s.ce_samples * out.best_by_iteration.size();
   }
-  state.counters["ce_samples/s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
+  state.counters["ce_samples/s"] =
+      benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_CeExtend)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 

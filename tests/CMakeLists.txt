@@ -41,6 +41,18 @@ if(Python3_Interpreter_FOUND)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_result.cmake)
 endif()
 
+# The sources follow the root .clang-format. Only with the clang-format of
+# Debian 12 (14): other versions format some constructs differently.
+find_program(CARRT_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(CARRT_CLANG_FORMAT)
+  execute_process(COMMAND "${CARRT_CLANG_FORMAT}" --version OUTPUT_VARIABLE carrt_cf_version)
+  if(carrt_cf_version MATCHES "version 14\\.")
+    add_test(NAME clang_format_check
+             COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CARRT_CLANG_FORMAT} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/format_check.cmake)
+  endif()
+endif()
+
 # The installed package: cmake --install into a fresh prefix, then build and run
 # examples/ against it with find_package(carrt) (tests/install_and_consume.cmake).
 add_test(NAME install_and_consume

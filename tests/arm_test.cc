@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -63,10 +63,12 @@ TEST(NaoArmFk, HandComputedConfigurations) {
   expect_near3(kernels::nao_arm_fk(ArmSide::Right, q.data()).tip, {-0.01213, -0.113, 0.1 - 0.2187});
   // Roll -pi/2: the arm points out to the right (local x -> world -y, local y -> world x).
   q = {0, -std::numbers::pi / 2, 0, 0, 0};
-  expect_near3(kernels::nao_arm_fk(ArmSide::Right, q.data()).tip, {-0.015, -0.098 - 0.2187, 0.08787});
+  expect_near3(kernels::nao_arm_fk(ArmSide::Right, q.data()).tip,
+               {-0.015, -0.098 - 0.2187, 0.08787});
   // Elbow roll +pi/2: the forearm turns to point left (+y) from the elbow.
   q = {0, 0, 0, std::numbers::pi / 2, 0};
-  expect_near3(kernels::nao_arm_fk(ArmSide::Right, q.data()).tip, {0.105, -0.113 + 0.1137, 0.08787});
+  expect_near3(kernels::nao_arm_fk(ArmSide::Right, q.data()).tip,
+               {0.105, -0.113 + 0.1137, 0.08787});
 }
 
 TEST(NaoArmFk, LeftArmMirrorsTheRightOne) {
@@ -85,7 +87,8 @@ TEST(NaoArmFk, LeftArmMirrorsTheRightOne) {
 }
 
 TEST(NaoArmLimits, TableValuesAndMirroredLeftArm) {
-  const auto r = kernels::nao_arm_limits(ArmSide::Right), l = kernels::nao_arm_limits(ArmSide::Left);
+  const auto r = kernels::nao_arm_limits(ArmSide::Right),
+             l = kernels::nao_arm_limits(ArmSide::Left);
   EXPECT_DOUBLE_EQ(r.lo[1], -1.32645);
   EXPECT_DOUBLE_EQ(r.hi[1], 0.314159);
   EXPECT_DOUBLE_EQ(r.lo[3], 0.0349066);
@@ -124,8 +127,11 @@ TEST(NaoArmTorques, EqualTheGradientOfThePotential) {
         Q p = q, m = q;
         p[j] += h;
         m[j] -= h;
-        const double fd = (kernels::nao_arm_potential(side, p.data()) - kernels::nao_arm_potential(side, m.data())) / (2 * h);
-        EXPECT_NEAR(tau[static_cast<Eigen::Index>(j)], fd, 1e-7) << "config " << i << ", joint " << j;
+        const double fd = (kernels::nao_arm_potential(side, p.data()) -
+                           kernels::nao_arm_potential(side, m.data())) /
+                          (2 * h);
+        EXPECT_NEAR(tau[static_cast<Eigen::Index>(j)], fd, 1e-7)
+            << "config " << i << ", joint " << j;
       }
     }
 }
@@ -138,7 +144,8 @@ struct PitchOnly {
   double sx = 0, sz = 0, m = 0;
   PitchOnly() {
     const double mass[5] = {0.09304, 0.15777, 0.06483, 0.07761, 0.18533};
-    const double x[5] = {-0.00165, 0.02455, 0.105 - 0.02744, 0.105 + 0.02556, 0.105 + 0.05595 + 0.03434};
+    const double x[5] = {-0.00165, 0.02455, 0.105 - 0.02744, 0.105 + 0.02556,
+                         0.105 + 0.05595 + 0.03434};
     const double z[5] = {0.00014, 0.0033, -0.00014, 0.00076, 0.00308};
     for (int i = 0; i < 5; ++i) {
       sx += mass[i] * x[i];
@@ -175,7 +182,8 @@ TEST(ArmEnergy, SingleJointMotionMatchesTheAnalyticIntegral) {
   EXPECT_NEAR(edge(ArmEnergyModel::Abs, b, a), abs_exact, 1e-3 * abs_exact);
   EXPECT_NEAR(edge(ArmEnergyModel::MechanicalWork, a, b), mw_forward, 1e-3 * mw_forward);
   EXPECT_NEAR(edge(ArmEnergyModel::MechanicalWork, b, a), mw_backward, 1e-3 * mw_backward);
-  // A motion of a joint without torque (ElbowYaw at q = 0 carries almost none) costs about epsilon * length.
+  // A motion of a joint without torque (ElbowYaw at q = 0 carries almost none) costs about
+  // epsilon * length.
   const Q c{0, 0, -0.5, 0.0, 0}, d{0, 0, 0.5, 0.0, 0};
   EXPECT_LT(edge(ArmEnergyModel::Abs, c, d) - 0.01, 2e-3);
 }
@@ -191,13 +199,17 @@ TEST(ArmEnergy, ConvergesWithTheIntegrationStep) {
       Q b = random_q(rng, ArmSide::Right);
       double len = 0;
       for (std::size_t j = 0; j < 5; ++j) len += (b[j] - a[j]) * (b[j] - a[j]);
-      for (std::size_t j = 0; j < 5; ++j) b[j] = a[j] + (b[j] - a[j]) / std::sqrt(len);  // 1 rad edges
+      for (std::size_t j = 0; j < 5; ++j)
+        b[j] = a[j] + (b[j] - a[j]) / std::sqrt(len);  // 1 rad edges
       const double ref = edge(model, a, b, 0.01, 1e-4);
-      for (int s = 0; s < 4; ++s) worst[s] = std::max(worst[s], std::abs(edge(model, a, b, 0.01, steps[s]) - ref) / ref);
+      for (int s = 0; s < 4; ++s)
+        worst[s] = std::max(worst[s], std::abs(edge(model, a, b, 0.01, steps[s]) - ref) / ref);
     }
     SCOPED_TRACE(model == ArmEnergyModel::Abs ? "abs" : "mw");
-    std::printf("%s: worst relative error at steps 0.08 / 0.04 / 0.02 / 0.01 rad: %.2e / %.2e / %.2e / %.2e\n",
-                model == ArmEnergyModel::Abs ? "abs" : "mw", worst[0], worst[1], worst[2], worst[3]);
+    std::printf(
+        "%s: worst relative error at steps 0.08 / 0.04 / 0.02 / 0.01 rad: %.2e / %.2e / %.2e / "
+        "%.2e\n",
+        model == ArmEnergyModel::Abs ? "abs" : "mw", worst[0], worst[1], worst[2], worst[3]);
     for (int s = 1; s < 4; ++s) EXPECT_LT(worst[s], worst[s - 1]) << "step " << steps[s];
     EXPECT_LT(worst[2], 2e-3);  // the default step, 0.02 rad: within 0.2 % of the fine limit
   }
@@ -209,7 +221,9 @@ double point_box_distance(const Vector3d& p, const spatial::Box3& b) {
   return (p - p.cwiseMax(b.min).cwiseMin(b.max)).norm();
 }
 
-Vector3d rand3(kernels::Rng& rng, double lo, double hi) { return {rng.uniform(lo, hi), rng.uniform(lo, hi), rng.uniform(lo, hi)}; }
+Vector3d rand3(kernels::Rng& rng, double lo, double hi) {
+  return {rng.uniform(lo, hi), rng.uniform(lo, hi), rng.uniform(lo, hi)};
+}
 
 TEST(Collision3d, SegmentBoxDistanceMatchesSampling) {
   kernels::Rng rng(42);
@@ -221,7 +235,8 @@ TEST(Collision3d, SegmentBoxDistanceMatchesSampling) {
     const double exact = spatial::segment_box_distance(a, b, box);
     constexpr int n = 4000;
     double sampled = 1e300;
-    for (int k = 0; k <= n; ++k) sampled = std::min(sampled, point_box_distance(a + (b - a) * (k / double(n)), box));
+    for (int k = 0; k <= n; ++k)
+      sampled = std::min(sampled, point_box_distance(a + (b - a) * (k / double(n)), box));
     EXPECT_LE(exact, sampled + 1e-12) << "case " << t;
     EXPECT_LE(sampled - exact, (b - a).norm() / n + 1e-12) << "case " << t;
     touching += exact == 0.0;
@@ -255,11 +270,13 @@ TEST(Collision3d, CapsuleTestsAgreeWithSampledDistances) {
   kernels::Rng rng(44);
   int hits[3] = {0, 0, 0}, misses[3] = {0, 0, 0};
   for (int t = 0; t < 1500; ++t) {
-    const spatial::Capsule3 c{rand3(rng, -0.3, 0.3), rand3(rng, -0.3, 0.3), rng.uniform(0.01, 0.05)};
+    const spatial::Capsule3 c{rand3(rng, -0.3, 0.3), rand3(rng, -0.3, 0.3),
+                              rng.uniform(0.01, 0.05)};
     const Vector3d bc = rand3(rng, -0.3, 0.3), bh = rand3(rng, 0.01, 0.1);
     const spatial::Box3 box{bc - bh, bc + bh};
     const spatial::Sphere3 sph{rand3(rng, -0.3, 0.3), rng.uniform(0.01, 0.1)};
-    const spatial::Capsule3 d{rand3(rng, -0.3, 0.3), rand3(rng, -0.3, 0.3), rng.uniform(0.01, 0.05)};
+    const spatial::Capsule3 d{rand3(rng, -0.3, 0.3), rand3(rng, -0.3, 0.3),
+                              rng.uniform(0.01, 0.05)};
     constexpr int n = 2000;
     double db = 1e300, ds = 1e300, dd = 1e300;
     for (int k = 0; k <= n; ++k) {
@@ -268,7 +285,8 @@ TEST(Collision3d, CapsuleTestsAgreeWithSampledDistances) {
       ds = std::min(ds, (p - sph.center).norm());
       dd = std::min(dd, spatial::point_segment_distance(p, d.a, d.b));
     }
-    const double tol = (c.b - c.a).norm() / n + 1e-12;  // sampling can only overestimate, by this much
+    const double tol =
+        (c.b - c.a).norm() / n + 1e-12;  // sampling can only overestimate, by this much
     auto check = [&](int kind, bool exact_hit, double sampled, double reach) {
       if (sampled <= reach) {
         EXPECT_TRUE(exact_hit) << "kind " << kind << " case " << t;
@@ -320,8 +338,10 @@ TEST(ArmScenarioLoader, RejectsBadFieldsNamingThem) {
   j["start"] = {1.5, 0.0, 0.0, 0.04, 0.0};  // the hand hangs into the legs
   EXPECT_NE(load_error(j).find("'start': in collision"), std::string::npos) << load_error(j);
   j = toy_json();
-  j["obstacles"].push_back({{"type", "box"}, {"min", {0.05, -0.3, -0.2}}, {"max", {0.3, 0.0, -0.02}}});
-  EXPECT_NE(load_error(j).find("'goal.center': in collision (right forearm meets the obstacle 0)"), std::string::npos)
+  j["obstacles"].push_back(
+      {{"type", "box"}, {"min", {0.05, -0.3, -0.2}}, {"max", {0.3, 0.0, -0.02}}});
+  EXPECT_NE(load_error(j).find("'goal.center': in collision (right forearm meets the obstacle 0)"),
+            std::string::npos)
       << load_error(j);
   j = toy_json();
   j["start"] = {0.0, 0.0, 0.0, 0.1};
@@ -350,11 +370,13 @@ TEST(ArmScenarioLoader, RejectsBadFieldsNamingThem) {
   // The plane loader's limits hold here too (one set of field readers).
   j = toy_json();
   j["obstacles"].push_back({{"type", "box"}, {"min", {2e15, 0, 0}}, {"max", {3e15, 1, 1}}});
-  EXPECT_NE(load_error(j).find("'obstacles[0].min[0]': magnitude above the limit of 1e15"), std::string::npos)
+  EXPECT_NE(load_error(j).find("'obstacles[0].min[0]': magnitude above the limit of 1e15"),
+            std::string::npos)
       << load_error(j);
   j = toy_json();
   j["cost"]["epsilon"] = 1e300;
-  EXPECT_NE(load_error(j).find("'cost.epsilon': magnitude above the limit of 1e15"), std::string::npos)
+  EXPECT_NE(load_error(j).find("'cost.epsilon': magnitude above the limit of 1e15"),
+            std::string::npos)
       << load_error(j);
   j = toy_json();
   j["cost"] = 3;
@@ -383,8 +405,11 @@ TEST(ArmProblemTest, LimitsCollisionsGoalAndHeuristic) {
   EXPECT_FALSE(p.in_goal(g));
   EXPECT_GT(p.free_volume(), 0.0);
   kernels::Rng rng(9);
-  const auto pm = make_arm_problem<5, ArmEnergyModel::MechanicalWork>(
-      [&] { auto t = s; t.energy.model = ArmEnergyModel::MechanicalWork; return t; }());
+  const auto pm = make_arm_problem<5, ArmEnergyModel::MechanicalWork>([&] {
+    auto t = s;
+    t.energy.model = ArmEnergyModel::MechanicalWork;
+    return t;
+  }());
   for (int i = 0; i < 200; ++i) {
     const Q a = random_q(rng, ArmSide::Right), b = random_q(rng, ArmSide::Right);
     EXPECT_LE(p.objective.heuristic(a, b).value, p.objective.motion_cost(a, b).value);
@@ -424,7 +449,8 @@ TEST(NaoArmPoints, ScalarAndLanesAgreeWithTheForwardKinematics) {
 TEST(ArmProblemTest, BatchedEdgeCheckEqualsTheScalarOne) {
   // Every shipped arm scenario: random edges through its joint box, short and long
   // (1 to 150 steps), the batched check against the scalar reference.
-  for (const char* name : {"p3-toy-1arm", "p3-toy-2arm", "p3-s1-1arm", "p3-s1-2arm", "p3-s2-1arm", "p3-s2-2arm"}) {
+  for (const char* name :
+       {"p3-toy-1arm", "p3-toy-2arm", "p3-s1-1arm", "p3-s1-2arm", "p3-s2-1arm", "p3-s2-2arm"}) {
     SCOPED_TRACE(name);
     const auto any = load_any_scenario(std::string(CARRT_SCENARIO_DIR) + "/" + name + ".json");
     const ArmScenario& s = std::get<ArmScenario>(any);
@@ -440,8 +466,9 @@ TEST(ArmProblemTest, BatchedEdgeCheckEqualsTheScalarOne) {
           a[arm * 5 + j] = rng.uniform(lim.lo[j], lim.hi[j]);
           // Mostly short edges near a, as the planners make, some across the box.
           const double span = i % 4 == 0 ? 1.0 : 0.1;
-          b[arm * 5 + j] = std::clamp(a[arm * 5 + j] + span * rng.uniform(-1.0, 1.0) * (lim.hi[j] - lim.lo[j]),
-                                      lim.lo[j], lim.hi[j]);
+          b[arm * 5 + j] =
+              std::clamp(a[arm * 5 + j] + span * rng.uniform(-1.0, 1.0) * (lim.hi[j] - lim.lo[j]),
+                         lim.lo[j], lim.hi[j]);
         }
       }
       const std::size_t n = 1 + static_cast<std::size_t>(rng.uniform(0.0, 150.0));
@@ -466,7 +493,8 @@ TEST(ArmProblemTest, CarrtMIsRejectedAndRrtStarSolvesReproducibly) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("carrt-m"), std::string::npos);
   }
-  const PlanResult a = plan(s, PlannerKind::RrtStar, settings), b = plan(s, PlannerKind::RrtStar, settings);
+  const PlanResult a = plan(s, PlannerKind::RrtStar, settings),
+                   b = plan(s, PlannerKind::RrtStar, settings);
   ASSERT_TRUE(a.solved);
   EXPECT_EQ(a.path, b.path);
   EXPECT_EQ(a.cost, b.cost);
@@ -484,7 +512,8 @@ TEST_F(ArmCli, CarrtMOnAnArmScenarioExitsWithCode2) {
   const std::string scenario = std::string(CARRT_SCENARIO_DIR) + "/p3-toy-1arm.json";
   const std::string err = (dir_ / "err.txt").string();
   const int rc = std::system((std::string(CARRT_CLI_PATH) + " plan '" + scenario +
-                              "' --planner carrt-m --iterations 10 --quiet 2> '" + err + "'").c_str());
+                              "' --planner carrt-m --iterations 10 --quiet 2> '" + err + "'")
+                                 .c_str());
   ASSERT_TRUE(WIFEXITED(rc));
   EXPECT_EQ(WEXITSTATUS(rc), 2);
   std::ifstream in(err);

@@ -66,9 +66,7 @@ JobOutput fake_job(const carrt::bench::PreparedScenario& s, const carrt::bench::
   return o;
 }
 
-std::vector<carrt::bench::Backend> fake_backends() {
-  return {{{"fake-a", "fake-b"}, &fake_job}};
-}
+std::vector<carrt::bench::Backend> fake_backends() { return {{{"fake-a", "fake-b"}, &fake_job}}; }
 
 carrt::bench::Suite fake_suite() {
   json j = tiny_suite();
@@ -209,7 +207,8 @@ TEST(BenchSuite, ShippedSuitesLoadWithTheirScenarios) {
   const std::vector<carrt::bench::Backend> ompl = {
       {{"ompl-rrtstar", "ompl-informed-rrtstar", "ompl-bitstar", "ompl-trrt"}, &fake_job}};
   std::size_t n = 0;
-  for (const auto& e : fs::directory_iterator(fs::path(CARRT_SCENARIO_DIR) / ".." / "bench" / "suites")) {
+  for (const auto& e :
+       fs::directory_iterator(fs::path(CARRT_SCENARIO_DIR) / ".." / "bench" / "suites")) {
     if (e.path().extension() != ".json") continue;
     SCOPED_TRACE(e.path().string());
     const auto suite = carrt::bench::load_suite(e.path());
@@ -360,8 +359,9 @@ TEST_F(BenchRun, ArmScenariosRunWithAnUnknownReference) {
   // P3 (Fig. 14): joint-space scenarios run like plane ones; without a suite c_ref
   // the gap columns stay empty, with one they are filled.
   json j = tiny_suite();
-  j["scenarios"] = {std::string(CARRT_SCENARIO_DIR) + "/p3-toy-1arm.json",
-                    {{"file", std::string(CARRT_SCENARIO_DIR) + "/p3-toy-2arm.json"}, {"c_ref", 5.0}}};
+  j["scenarios"] = {
+      std::string(CARRT_SCENARIO_DIR) + "/p3-toy-1arm.json",
+      {{"file", std::string(CARRT_SCENARIO_DIR) + "/p3-toy-2arm.json"}, {"c_ref", 5.0}}};
   j["planners"] = {"rrtstar", "carrt-w"};
   j["seeds"] = 1;
   j["deadlines"] = {1000.0, 2000.0};

@@ -2,8 +2,6 @@
 // that names it (field path, file, or option); an unsolvable but valid problem
 // is not an error. Each test works in its own temporary directory.
 #include <gtest/gtest.h>
-
-#include "test_support.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,10 +14,12 @@
 #include <sstream>
 #include <string>
 
+#include "test_support.hpp"
+
 namespace {
 
-using carrt::test::read_text;
 using carrt::test::quoted;
+using carrt::test::read_text;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -52,11 +52,11 @@ const char* const flat_csv = "1,1,1\n1,1,1\n1,1,1\n";
 
 class CliErrors : public carrt::test::TempDirTest {
  protected:
-
   // Runs the CLI with the given (already quoted where needed) argument string.
   RunResult run(const std::string& args) const {
     const fs::path log = dir_ / "log.txt";
-    const std::string cmd = quoted(CARRT_CLI_PATH) + " " + args + " > " + quoted(log.string()) + " 2>&1";
+    const std::string cmd =
+        quoted(CARRT_CLI_PATH) + " " + args + " > " + quoted(log.string()) + " 2>&1";
     const int status = std::system(cmd.c_str());
     RunResult r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -65,7 +65,8 @@ class CliErrors : public carrt::test::TempDirTest {
   }
 
   // Writes the scenario (and, if given, the CSV as cost.csv) and plans on it.
-  RunResult plan(const json& scenario, const char* csv = flat_csv, const std::string& extra = "") const {
+  RunResult plan(const json& scenario, const char* csv = flat_csv,
+                 const std::string& extra = "") const {
     write_text(dir_ / "s.json", scenario.dump(2));
     if (csv) write_text(dir_ / "cost.csv", csv);
     return plan_file(dir_ / "s.json", extra);
@@ -74,14 +75,16 @@ class CliErrors : public carrt::test::TempDirTest {
   // `extra` may replace the default budget by giving its own --time.
   RunResult plan_file(const fs::path& file, const std::string& extra = "") const {
     const bool own_time = extra.find("--time") != std::string::npos;
-    return run("plan " + quoted(file.string()) + (own_time ? "" : " --time 0.2") + " --iterations 200 --out " +
-               quoted((dir_ / "r.json").string()) + (extra.empty() ? "" : " " + extra));
+    return run("plan " + quoted(file.string()) + (own_time ? "" : " --time 0.2") +
+               " --iterations 200 --out " + quoted((dir_ / "r.json").string()) +
+               (extra.empty() ? "" : " " + extra));
   }
 
   static void expect_error(const RunResult& r, std::initializer_list<const char*> needles) {
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
-    for (const char* n : needles) EXPECT_NE(r.output.find(n), std::string::npos) << "expected '" << n << "' in: " << r.output;
+    for (const char* n : needles)
+      EXPECT_NE(r.output.find(n), std::string::npos) << "expected '" << n << "' in: " << r.output;
   }
 
   // Plans on the base scenario after `edit` and expects an error naming `needles`.
@@ -96,7 +99,6 @@ class CliErrors : public carrt::test::TempDirTest {
   void expect_csv_error(const char* csv, std::initializer_list<const char*> needles) const {
     expect_error(plan(base_scenario(), csv), needles);
   }
-
 };
 
 // ---- the baseline is valid, so every failure below is caused by its one edit ----
@@ -168,11 +170,15 @@ TEST_F(CliErrors, MissingCostMap) {
   expect_scenario_error([](json& s) { s["cost"].erase("map"); }, {"'cost.map'", "missing"});
 }
 TEST_F(CliErrors, MissingCostMapFile) {
-  expect_scenario_error([](json& s) { s["cost"]["map"].erase("file"); }, {"'cost.map.file'", "missing"});
+  expect_scenario_error([](json& s) { s["cost"]["map"].erase("file"); },
+                        {"'cost.map.file'", "missing"});
 }
 TEST_F(CliErrors, MissingObstacleType) {
-  expect_scenario_error([](json& s) { s["obstacles"] = {{{"min", {4, 4}}, {"max", {5, 5}}}}; },
-                        {"'obstacles[0].type'", "missing"});
+  expect_scenario_error(
+      [](json& s) {
+        s["obstacles"] = {{{"min", {4, 4}}, {"max", {5, 5}}}};
+      },
+      {"'obstacles[0].type'", "missing"});
 }
 
 // ---- mistyped fields ----
@@ -181,33 +187,54 @@ TEST_F(CliErrors, StartAsString) {
   expect_scenario_error([](json& s) { s["start"] = "1,1"; }, {"'start'", "array of 2 numbers"});
 }
 TEST_F(CliErrors, StartWithStringCoordinate) {
-  expect_scenario_error([](json& s) { s["start"] = {1.0, "1"}; }, {"'start[1]'", "must be a number"});
+  expect_scenario_error(
+      [](json& s) {
+        s["start"] = {1.0, "1"};
+      },
+      {"'start[1]'", "must be a number"});
 }
 TEST_F(CliErrors, StartWithThreeCoordinates) {
-  expect_scenario_error([](json& s) { s["start"] = {1.0, 1.0, 0.0}; }, {"'start'", "array of 2 numbers"});
+  expect_scenario_error(
+      [](json& s) {
+        s["start"] = {1.0, 1.0, 0.0};
+      },
+      {"'start'", "array of 2 numbers"});
 }
 TEST_F(CliErrors, GoalRadiusAsString) {
-  expect_scenario_error([](json& s) { s["goal"]["radius"] = "0.5"; }, {"'goal.radius'", "must be a number"});
+  expect_scenario_error([](json& s) { s["goal"]["radius"] = "0.5"; },
+                        {"'goal.radius'", "must be a number"});
 }
 TEST_F(CliErrors, GoalNotAnObject) {
   expect_scenario_error([](json& s) { s["goal"] = {9.0, 9.0}; }, {"'goal'", "must be an object"});
 }
 TEST_F(CliErrors, BoundsWithThreeEntries) {
-  expect_scenario_error([](json& s) { s["space"]["bounds"] = {{0.0, 10.0}, {0.0, 10.0}, {0.0, 10.0}}; },
-                        {"'space.bounds'", "[[xmin, xmax], [ymin, ymax]]"});
+  expect_scenario_error(
+      [](json& s) {
+        s["space"]["bounds"] = {{0.0, 10.0}, {0.0, 10.0}, {0.0, 10.0}};
+      },
+      {"'space.bounds'", "[[xmin, xmax], [ymin, ymax]]"});
 }
 TEST_F(CliErrors, BoundsEntryWithThreeNumbers) {
-  expect_scenario_error([](json& s) { s["space"]["bounds"] = {{0.0, 5.0, 10.0}, {0.0, 10.0}}; },
-                        {"'space.bounds[0]'", "array of 2 numbers"});
+  expect_scenario_error(
+      [](json& s) {
+        s["space"]["bounds"] = {{0.0, 5.0, 10.0}, {0.0, 10.0}};
+      },
+      {"'space.bounds[0]'", "array of 2 numbers"});
 }
 TEST_F(CliErrors, ObstaclesNotAnArray) {
-  expect_scenario_error([](json& s) { s["obstacles"] = {{"type", "box"}}; }, {"'obstacles'", "must be an array"});
+  expect_scenario_error(
+      [](json& s) {
+        s["obstacles"] = {{"type", "box"}};
+      },
+      {"'obstacles'", "must be an array"});
 }
 TEST_F(CliErrors, CostTypeNotAString) {
-  expect_scenario_error([](json& s) { s["cost"]["type"] = 1; }, {"'cost.type'", "must be a string"});
+  expect_scenario_error([](json& s) { s["cost"]["type"] = 1; },
+                        {"'cost.type'", "must be a string"});
 }
 TEST_F(CliErrors, MapFileNotAString) {
-  expect_scenario_error([](json& s) { s["cost"]["map"]["file"] = 3; }, {"'cost.map.file'", "must be a string"});
+  expect_scenario_error([](json& s) { s["cost"]["map"]["file"] = 3; },
+                        {"'cost.map.file'", "must be a string"});
 }
 TEST_F(CliErrors, NameNotAString) {
   expect_scenario_error([](json& s) { s["name"] = 7; }, {"'name'", "must be a string"});
@@ -216,21 +243,27 @@ TEST_F(CliErrors, NameNotAString) {
 // ---- unknown types ----
 
 TEST_F(CliErrors, UnknownSpaceType) {
-  expect_scenario_error([](json& s) { s["space"]["type"] = "sphere"; }, {"'space.type'", "unknown space type 'sphere'"});
+  expect_scenario_error([](json& s) { s["space"]["type"] = "sphere"; },
+                        {"'space.type'", "unknown space type 'sphere'"});
 }
 TEST_F(CliErrors, UnknownCostType) {
-  expect_scenario_error([](json& s) { s["cost"]["type"] = "energy"; }, {"'cost.type'", "unknown cost type 'energy'"});
+  expect_scenario_error([](json& s) { s["cost"]["type"] = "energy"; },
+                        {"'cost.type'", "unknown cost type 'energy'"});
 }
 TEST_F(CliErrors, UnknownObstacleType) {
-  expect_scenario_error([](json& s) { s["obstacles"] = {{{"type", "triangle"}}}; },
-                        {"'obstacles[0].type'", "unknown obstacle type 'triangle'"});
+  expect_scenario_error(
+      [](json& s) {
+        s["obstacles"] = {{{"type", "triangle"}}};
+      },
+      {"'obstacles[0].type'", "unknown obstacle type 'triangle'"});
 }
 TEST_F(CliErrors, UnknownMapType) {
   expect_scenario_error([](json& s) { s["cost"]["map"]["type"] = "perlin"; },
                         {"'cost.map.type'", "unknown map type 'perlin'"});
 }
 TEST_F(CliErrors, UnknownRobotType) {
-  expect_scenario_error([](json& s) { s["robot"]["type"] = "car"; }, {"'robot.type'", "unknown robot type 'car'"});
+  expect_scenario_error([](json& s) { s["robot"]["type"] = "car"; },
+                        {"'robot.type'", "unknown robot type 'car'"});
 }
 
 // ---- grid CSV files ----
@@ -246,21 +279,33 @@ TEST_F(CliErrors, CsvPathIsADirectory) {
   s["cost"]["map"]["file"] = "maps";
   expect_error(plan(s, nullptr), {"maps", "cannot be read"});
 }
-TEST_F(CliErrors, RaggedCsv) { expect_csv_error("1,1,1\n1,1\n1,1,1\n", {"cost.csv", "ragged", "row 2"}); }
+TEST_F(CliErrors, RaggedCsv) {
+  expect_csv_error("1,1,1\n1,1\n1,1,1\n", {"cost.csv", "ragged", "row 2"});
+}
 TEST_F(CliErrors, EmptyCsv) { expect_csv_error("", {"cost.csv", "empty"}); }
 TEST_F(CliErrors, BlankLinesOnlyCsv) { expect_csv_error("\n  \n\n", {"cost.csv", "empty"}); }
 TEST_F(CliErrors, SingleRowCsv) { expect_csv_error("1,1,1\n", {"cost.csv", "at least 2 rows"}); }
 TEST_F(CliErrors, NonNumericCsvCell) {
   expect_csv_error("1,1,1\n1,abc,1\n1,1,1\n", {"cost.csv", "row 2, column 2", "not a number"});
 }
-TEST_F(CliErrors, EmptyCsvCell) { expect_csv_error("1,1,1\n1,,1\n1,1,1\n", {"row 2, column 2", "not a number"}); }
+TEST_F(CliErrors, EmptyCsvCell) {
+  expect_csv_error("1,1,1\n1,,1\n1,1,1\n", {"row 2, column 2", "not a number"});
+}
 TEST_F(CliErrors, TrailingGarbageInCsvCell) {
   expect_csv_error("1,1,1\n1,1x,1\n1,1,1\n", {"row 2, column 2", "unexpected character"});
 }
-TEST_F(CliErrors, NanInCsv) { expect_csv_error("1,1,1\n1,1,1\n1,1,nan\n", {"row 3, column 3", "NaN"}); }
-TEST_F(CliErrors, InfInCsv) { expect_csv_error("1,1,1\ninf,1,1\n1,1,1\n", {"row 2, column 1", "infinite"}); }
-TEST_F(CliErrors, NegativeInfInCsv) { expect_csv_error("1,1,1\n1,1,1\n1,-inf,1\n", {"row 3, column 2", "infinite"}); }
-TEST_F(CliErrors, OverflowingNumberInCsv) { expect_csv_error("1,1,1\n1,1e999,1\n1,1,1\n", {"row 2, column 2", "infinite"}); }
+TEST_F(CliErrors, NanInCsv) {
+  expect_csv_error("1,1,1\n1,1,1\n1,1,nan\n", {"row 3, column 3", "NaN"});
+}
+TEST_F(CliErrors, InfInCsv) {
+  expect_csv_error("1,1,1\ninf,1,1\n1,1,1\n", {"row 2, column 1", "infinite"});
+}
+TEST_F(CliErrors, NegativeInfInCsv) {
+  expect_csv_error("1,1,1\n1,1,1\n1,-inf,1\n", {"row 3, column 2", "infinite"});
+}
+TEST_F(CliErrors, OverflowingNumberInCsv) {
+  expect_csv_error("1,1,1\n1,1e999,1\n1,1,1\n", {"row 2, column 2", "infinite"});
+}
 TEST_F(CliErrors, NegativeValueInIntegralCostmap) {
   expect_csv_error("1,1,1\n1,-0.5,1\n1,1,1\n", {"'cost.map'", "negative"});
 }
@@ -277,77 +322,129 @@ TEST_F(CliErrors, NegativeHeightsInMechanicalWorkMapAreAllowed) {
 // ---- bounds, start and goal ----
 
 TEST_F(CliErrors, SpaceBoundsMinEqualsMax) {
-  expect_scenario_error([](json& s) { s["space"]["bounds"] = {{5.0, 5.0}, {0.0, 10.0}}; },
-                        {"'space.bounds[0]'", "min must be < max"});
+  expect_scenario_error(
+      [](json& s) {
+        s["space"]["bounds"] = {{5.0, 5.0}, {0.0, 10.0}};
+      },
+      {"'space.bounds[0]'", "min must be < max"});
 }
 TEST_F(CliErrors, SpaceBoundsMinAboveMax) {
-  expect_scenario_error([](json& s) { s["space"]["bounds"] = {{0.0, 10.0}, {10.0, 0.0}}; },
-                        {"'space.bounds[1]'", "min must be < max"});
+  expect_scenario_error(
+      [](json& s) {
+        s["space"]["bounds"] = {{0.0, 10.0}, {10.0, 0.0}};
+      },
+      {"'space.bounds[1]'", "min must be < max"});
 }
 TEST_F(CliErrors, MapBoundsMinEqualsMax) {
-  expect_scenario_error([](json& s) { s["cost"]["map"]["bounds"] = {{0.0, 0.0}, {0.0, 10.0}}; },
-                        {"'cost.map.bounds[0]'", "min must be < max"});
+  expect_scenario_error(
+      [](json& s) {
+        s["cost"]["map"]["bounds"] = {{0.0, 0.0}, {0.0, 10.0}};
+      },
+      {"'cost.map.bounds[0]'", "min must be < max"});
 }
 TEST_F(CliErrors, MapBoundsMinAboveMax) {
-  expect_scenario_error([](json& s) { s["cost"]["map"]["bounds"] = {{0.0, 10.0}, {10.0, -1.0}}; },
-                        {"'cost.map.bounds[1]'", "min must be < max"});
+  expect_scenario_error(
+      [](json& s) {
+        s["cost"]["map"]["bounds"] = {{0.0, 10.0}, {10.0, -1.0}};
+      },
+      {"'cost.map.bounds[1]'", "min must be < max"});
 }
 TEST_F(CliErrors, StartOutOfBounds) {
-  expect_scenario_error([](json& s) { s["start"] = {11.0, 1.0}; }, {"'start'", "outside space.bounds"});
+  expect_scenario_error(
+      [](json& s) {
+        s["start"] = {11.0, 1.0};
+      },
+      {"'start'", "outside space.bounds"});
 }
 TEST_F(CliErrors, StartInsideBox) {
-  expect_scenario_error([](json& s) { s["obstacles"] = {{{"type", "box"}, {"min", {0.5, 0.5}}, {"max", {2.0, 2.0}}}}; },
-                        {"'start'", "inside an obstacle"});
+  expect_scenario_error(
+      [](json& s) {
+        s["obstacles"] = {{{"type", "box"}, {"min", {0.5, 0.5}}, {"max", {2.0, 2.0}}}};
+      },
+      {"'start'", "inside an obstacle"});
 }
 TEST_F(CliErrors, StartInsideCircle) {
   expect_scenario_error(
-      [](json& s) { s["obstacles"] = {{{"type", "circle"}, {"center", {1.2, 1.2}}, {"radius", 0.5}}}; },
+      [](json& s) {
+        s["obstacles"] = {{{"type", "circle"}, {"center", {1.2, 1.2}}, {"radius", 0.5}}};
+      },
       {"'start'", "inside an obstacle"});
 }
 TEST_F(CliErrors, GoalCenterOutOfBounds) {
-  expect_scenario_error([](json& s) { s["goal"]["center"] = {9.0, -0.5}; }, {"'goal.center'", "outside space.bounds"});
+  expect_scenario_error(
+      [](json& s) {
+        s["goal"]["center"] = {9.0, -0.5};
+      },
+      {"'goal.center'", "outside space.bounds"});
 }
 TEST_F(CliErrors, GoalCenterInsideBox) {
-  expect_scenario_error([](json& s) { s["obstacles"] = {{{"type", "box"}, {"min", {8.0, 8.0}}, {"max", {9.5, 9.5}}}}; },
-                        {"'goal.center'", "inside an obstacle"});
+  expect_scenario_error(
+      [](json& s) {
+        s["obstacles"] = {{{"type", "box"}, {"min", {8.0, 8.0}}, {"max", {9.5, 9.5}}}};
+      },
+      {"'goal.center'", "inside an obstacle"});
 }
 TEST_F(CliErrors, GoalCenterInsideCircle) {
   expect_scenario_error(
-      [](json& s) { s["obstacles"] = {{{"type", "circle"}, {"center", {9.0, 8.8}}, {"radius", 0.3}}}; },
+      [](json& s) {
+        s["obstacles"] = {{{"type", "circle"}, {"center", {9.0, 8.8}}, {"radius", 0.3}}};
+      },
       {"'goal.center'", "inside an obstacle"});
 }
 TEST_F(CliErrors, GoalRadiusZero) {
-  expect_scenario_error([](json& s) { s["goal"]["radius"] = 0.0; }, {"'goal.radius'", "must be > 0"});
+  expect_scenario_error([](json& s) { s["goal"]["radius"] = 0.0; },
+                        {"'goal.radius'", "must be > 0"});
 }
 TEST_F(CliErrors, GoalRadiusNegative) {
-  expect_scenario_error([](json& s) { s["goal"]["radius"] = -1.0; }, {"'goal.radius'", "must be > 0"});
+  expect_scenario_error([](json& s) { s["goal"]["radius"] = -1.0; },
+                        {"'goal.radius'", "must be > 0"});
 }
 TEST_F(CliErrors, BoxWithMinAboveMax) {
-  expect_scenario_error([](json& s) { s["obstacles"] = {{{"type", "box"}, {"min", {5.0, 5.0}}, {"max", {4.0, 6.0}}}}; },
-                        {"'obstacles[0]'", "min must be < max"});
+  expect_scenario_error(
+      [](json& s) {
+        s["obstacles"] = {{{"type", "box"}, {"min", {5.0, 5.0}}, {"max", {4.0, 6.0}}}};
+      },
+      {"'obstacles[0]'", "min must be < max"});
 }
 TEST_F(CliErrors, CircleWithZeroRadius) {
   expect_scenario_error(
-      [](json& s) { s["obstacles"] = {{{"type", "circle"}, {"center", {5.0, 5.0}}, {"radius", 0.0}}}; },
+      [](json& s) {
+        s["obstacles"] = {{{"type", "circle"}, {"center", {5.0, 5.0}}, {"radius", 0.0}}};
+      },
       {"'obstacles[0].radius'", "must be > 0"});
 }
 
 // ---- command-line options ----
 
-TEST_F(CliErrors, ZeroTimeBudget) { expect_error(plan(base_scenario(), flat_csv, "--time 0"), {"--time", "> 0"}); }
-TEST_F(CliErrors, NegativeTimeBudget) { expect_error(plan(base_scenario(), flat_csv, "--time -1"), {"--time", "> 0"}); }
-TEST_F(CliErrors, InfiniteTimeBudget) { expect_error(plan(base_scenario(), flat_csv, "--time inf"), {"--time"}); }
-TEST_F(CliErrors, NanTimeBudget) { expect_error(plan(base_scenario(), flat_csv, "--time nan"), {"--time"}); }
-TEST_F(CliErrors, NonNumericTimeBudget) { expect_error(plan(base_scenario(), flat_csv, "--time soon"), {"--time"}); }
-TEST_F(CliErrors, UnknownPlanner) {
-  expect_error(plan(base_scenario(), flat_csv, "--planner foo"), {"unknown planner 'foo'", "scerrt", "tcerrt"});
+TEST_F(CliErrors, ZeroTimeBudget) {
+  expect_error(plan(base_scenario(), flat_csv, "--time 0"), {"--time", "> 0"});
 }
-TEST_F(CliErrors, ZeroRange) { expect_error(plan(base_scenario(), flat_csv, "--range 0"), {"'range'", "must be > 0"}); }
+TEST_F(CliErrors, NegativeTimeBudget) {
+  expect_error(plan(base_scenario(), flat_csv, "--time -1"), {"--time", "> 0"});
+}
+TEST_F(CliErrors, InfiniteTimeBudget) {
+  expect_error(plan(base_scenario(), flat_csv, "--time inf"), {"--time"});
+}
+TEST_F(CliErrors, NanTimeBudget) {
+  expect_error(plan(base_scenario(), flat_csv, "--time nan"), {"--time"});
+}
+TEST_F(CliErrors, NonNumericTimeBudget) {
+  expect_error(plan(base_scenario(), flat_csv, "--time soon"), {"--time"});
+}
+TEST_F(CliErrors, UnknownPlanner) {
+  expect_error(plan(base_scenario(), flat_csv, "--planner foo"),
+               {"unknown planner 'foo'", "scerrt", "tcerrt"});
+}
+TEST_F(CliErrors, ZeroRange) {
+  expect_error(plan(base_scenario(), flat_csv, "--range 0"), {"'range'", "must be > 0"});
+}
 TEST_F(CliErrors, CeSamplingShareOfOne) {
-  expect_error(plan(base_scenario(), flat_csv, "--planner scerrt --ce-sampling-share 1"), {"'ce_sampling_share'"});
+  expect_error(plan(base_scenario(), flat_csv, "--planner scerrt --ce-sampling-share 1"),
+               {"'ce_sampling_share'"});
 }
 TEST_F(CliErrors, ZeroTcerrtWaypoints) {
-  expect_error(plan(base_scenario(), flat_csv, "--planner tcerrt --tcerrt-waypoints 0"), {"'tcerrt_waypoints'"});
+  expect_error(plan(base_scenario(), flat_csv, "--planner tcerrt --tcerrt-waypoints 0"),
+               {"'tcerrt_waypoints'"});
 }
 TEST_F(CliErrors, DecreasingCheckpoints) {
   expect_error(plan(base_scenario(), flat_csv, "--checkpoints 0.5,0.1"), {"'checkpoints_s'"});
@@ -358,15 +455,20 @@ TEST_F(CliErrors, TooFewCeSamples) {
 TEST_F(CliErrors, CeThresholdNotAboveRange) {
   expect_error(plan(base_scenario(), flat_csv, "--range 2 --ce-threshold 1"), {"'ce_threshold'"});
 }
-TEST_F(CliErrors, GoalBiasOne) { expect_error(plan(base_scenario(), flat_csv, "--goal-bias 1"), {"'goal_bias'"}); }
-TEST_F(CliErrors, UnknownOption) { expect_error(plan(base_scenario(), flat_csv, "--bogus 3"), {"--bogus"}); }
+TEST_F(CliErrors, GoalBiasOne) {
+  expect_error(plan(base_scenario(), flat_csv, "--goal-bias 1"), {"'goal_bias'"});
+}
+TEST_F(CliErrors, UnknownOption) {
+  expect_error(plan(base_scenario(), flat_csv, "--bogus 3"), {"--bogus"});
+}
 TEST_F(CliErrors, MissingScenarioArgument) { EXPECT_EQ(run("plan").code, 2); }
 TEST_F(CliErrors, NoSubcommand) { EXPECT_EQ(run("").code, 2); }
 TEST_F(CliErrors, UnwritableOutput) {
   write_text(dir_ / "s.json", base_scenario().dump());
   write_text(dir_ / "cost.csv", flat_csv);
-  const RunResult r = run("plan " + quoted((dir_ / "s.json").string()) + " --time 0.2 --iterations 50 --out " +
-                          quoted((dir_ / "no-such-dir" / "r.json").string()));
+  const RunResult r =
+      run("plan " + quoted((dir_ / "s.json").string()) + " --time 0.2 --iterations 50 --out " +
+          quoted((dir_ / "no-such-dir" / "r.json").string()));
   expect_error(r, {"--out", "cannot write"});
 }
 
@@ -397,7 +499,8 @@ TEST_F(CliErrors, UnreachableGoalIsNotAnError) {
 }
 
 TEST_F(CliErrors, CheckpointsLandInTheResult) {
-  const RunResult r = plan(base_scenario(), flat_csv, "--planner tcerrt --time 100 --checkpoints 1e-9,1000");
+  const RunResult r =
+      plan(base_scenario(), flat_csv, "--planner tcerrt --time 100 --checkpoints 1e-9,1000");
   ASSERT_EQ(r.code, 0) << r.output;
   const json j = json::parse(read_text(dir_ / "r.json"));
   ASSERT_EQ(j.at("checkpoints").size(), 2u);
@@ -428,8 +531,8 @@ TEST_F(CliErrors, GenWritesALoadableScenario) {
   ASSERT_EQ(g.code, 0) << g.output;
   ASSERT_TRUE(fs::exists(dir_ / "g.json"));
   ASSERT_TRUE(fs::exists(dir_ / "g-cost.csv"));
-  const RunResult p = run("plan " + quoted((dir_ / "g.json").string()) + " --iterations 300 --out " +
-                          quoted((dir_ / "r.json").string()));
+  const RunResult p = run("plan " + quoted((dir_ / "g.json").string()) +
+                          " --iterations 300 --out " + quoted((dir_ / "r.json").string()));
   ASSERT_EQ(p.code, 0) << p.output;
   const json j = json::parse(read_text(dir_ / "r.json"));
   EXPECT_EQ(j.at("scenario"), "g");
@@ -440,7 +543,10 @@ TEST_F(CliErrors, GpMapTooFineAlongOneAxis) {
   // Few cells in total, but 1e6 points along x: must be refused, not allocated.
   expect_scenario_error(
       [](json& s) {
-        s["cost"]["map"] = {{"type", "gp"}, {"seed", 1}, {"resolution", 0.001}, {"bounds", {{0.0, 1000.0}, {0.0, 0.001}}}};
+        s["cost"]["map"] = {{"type", "gp"},
+                            {"seed", 1},
+                            {"resolution", 0.001},
+                            {"bounds", {{0.0, 1000.0}, {0.0, 0.001}}}};
       },
       {"'cost.map.resolution'", "too fine"});
 }
@@ -453,20 +559,27 @@ TEST_F(CliErrors, GpMapWithTinyLengthScalePlans) {
 }
 
 TEST_F(CliErrors, GenWithTinyLengthScaleWritesALoadableScenario) {
-  const RunResult r = run("gen --seed 2 --name t --half-size 3 --resolution 0.5 --length-scale 1e-200 --out-dir " +
-                          quoted(dir_.string()));
+  const RunResult r =
+      run("gen --seed 2 --name t --half-size 3 --resolution 0.5 --length-scale 1e-200 --out-dir " +
+          quoted(dir_.string()));
   EXPECT_EQ(r.code, 0) << r.output;
 }
 
 TEST_F(CliErrors, GenRejectsBadOptions) {
   // Start and goal could never be placed (this used to loop forever).
-  expect_error(run("gen --seed 5 --name g --half-size 1.2 --out-dir " + quoted(dir_.string())), {"--half-size"});
-  expect_error(run("gen --seed 5 --name g --half-size 0 --out-dir " + quoted(dir_.string())), {"--half-size"});
+  expect_error(run("gen --seed 5 --name g --half-size 1.2 --out-dir " + quoted(dir_.string())),
+               {"--half-size"});
+  expect_error(run("gen --seed 5 --name g --half-size 0 --out-dir " + quoted(dir_.string())),
+               {"--half-size"});
   // 2e6 grid points per axis (this used to end in std::bad_alloc).
-  expect_error(run("gen --seed 5 --name g --half-size 1e5 --out-dir " + quoted(dir_.string())), {"--resolution", "too fine"});
-  expect_error(run("gen --seed 5 --name g --type rough --out-dir " + quoted(dir_.string())), {"--type"});
-  expect_error(run("gen --seed 5 --name g --resolution 0 --out-dir " + quoted(dir_.string())), {"--resolution"});
-  expect_error(run("gen --seed 5 --name g --obstacles -1 --out-dir " + quoted(dir_.string())), {"--obstacles"});
+  expect_error(run("gen --seed 5 --name g --half-size 1e5 --out-dir " + quoted(dir_.string())),
+               {"--resolution", "too fine"});
+  expect_error(run("gen --seed 5 --name g --type rough --out-dir " + quoted(dir_.string())),
+               {"--type"});
+  expect_error(run("gen --seed 5 --name g --resolution 0 --out-dir " + quoted(dir_.string())),
+               {"--resolution"});
+  expect_error(run("gen --seed 5 --name g --obstacles -1 --out-dir " + quoted(dir_.string())),
+               {"--obstacles"});
 }
 
 }  // namespace
@@ -474,27 +587,32 @@ TEST_F(CliErrors, GenRejectsBadOptions) {
 // ---- unknown (e.g. misspelt) fields are errors, not silent defaults ----
 
 TEST_F(CliErrors, MisspeltCostFieldIsRejected) {
-  expect_scenario_error([](json& s) { s["cost"]["epsilion"] = 0.5; }, {"'cost.epsilion'", "unknown field"});
+  expect_scenario_error([](json& s) { s["cost"]["epsilion"] = 0.5; },
+                        {"'cost.epsilion'", "unknown field"});
 }
 TEST_F(CliErrors, UnknownTopLevelFieldIsRejected) {
-  expect_scenario_error([](json& s) { s["obstacle"] = json::array(); }, {"'obstacle'", "unknown field"});
+  expect_scenario_error([](json& s) { s["obstacle"] = json::array(); },
+                        {"'obstacle'", "unknown field"});
 }
 TEST_F(CliErrors, UnknownObstacleFieldIsRejected) {
   expect_scenario_error(
       [](json& s) {
-        s["obstacles"] = json::array({json{{"type", "circle"}, {"center", {5.0, 5.0}}, {"radius", 1.0}, {"radious", 2.0}}});
+        s["obstacles"] = json::array(
+            {json{{"type", "circle"}, {"center", {5.0, 5.0}}, {"radius", 1.0}, {"radious", 2.0}}});
       },
       {"'obstacles[0].radious'", "unknown field"});
 }
 TEST_F(CliErrors, UnknownMapFieldIsRejected) {
-  expect_scenario_error([](json& s) { s["cost"]["map"]["fiel"] = "x.csv"; }, {"'cost.map.fiel'", "unknown field"});
+  expect_scenario_error([](json& s) { s["cost"]["map"]["fiel"] = "x.csv"; },
+                        {"'cost.map.fiel'", "unknown field"});
 }
 
 // ---- carrt reference ----
 
 TEST_F(CliErrors, ReferenceWritesAResultThatBeatsOrMatchesPlanning) {
   const std::string scenario = quoted(std::string(CARRT_SCENARIO_DIR) + "/p1o-s2.json");
-  const RunResult r = run("reference " + scenario + " --out " + quoted((dir_ / "ref.json").string()));
+  const RunResult r =
+      run("reference " + scenario + " --out " + quoted((dir_ / "ref.json").string()));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("c_ref"), std::string::npos);
   const json ref = json::parse(read_text(dir_ / "ref.json"));

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <vector>
 
+#include "carrt/engine/plane_problem.hpp"
 #include "carrt/kernels/rng.hpp"
 #include "carrt/kernels/segment_cost.hpp"
-#include "carrt/engine/plane_problem.hpp"
 #include "test_support.hpp"
 
 namespace carrt {
@@ -59,14 +59,16 @@ TEST(IntegralCost, BilinearEqualsGridAtGridPoints) {
   const Grid2 g = random_grid(3, 17);
   for (std::size_t i = 0; i < g.rows; ++i)
     for (std::size_t j = 0; j < g.cols; ++j)
-      EXPECT_NEAR(g.sample(g.xmin + static_cast<double>(j) * g.hx(), g.ymin + static_cast<double>(i) * g.hy()),
+      EXPECT_NEAR(g.sample(g.xmin + static_cast<double>(j) * g.hx(),
+                           g.ymin + static_cast<double>(i) * g.hy()),
                   g.at(i, j), 1e-14);
 }
 
 TEST(IntegralCost, ExactOnAGlobalBilinearFunction) {
   // f = 1 + 0.2x - 0.3y + 0.05xy is reproduced exactly by bilinear interpolation,
   // so the line integral has a closed form.
-  const Grid2 g = test::grid_from(13, 13, -3, 3, [](double x, double y) { return 1 + 0.2 * x - 0.3 * y + 0.05 * x * y; });
+  const Grid2 g = test::grid_from(
+      13, 13, -3, 3, [](double x, double y) { return 1 + 0.2 * x - 0.3 * y + 0.05 * x * y; });
   const double a[2] = {-2.7, 1.3}, b[2] = {2.2, -2.9};
   const double dx = b[0] - a[0], dy = b[1] - a[1], len = std::hypot(dx, dy);
   // integral over t in [0,1] of f(a + t d) dt, times the length
@@ -92,10 +94,12 @@ TEST(IntegralCost, ExactAgreesWithFineMidpointOnRandomMaps) {
 
 TEST(IntegralCost, AxisAlignedAndGridLineSegments) {
   const Grid2 g = random_grid(9, 7);
-  const double cases[][4] = {{-3, -3, 3, -3}, {-2, -2, -2, 2}, {-3, 0, 3, 0}, {1, 1, 1, 1}, {-3, -3, 3, 3}, {3, 3, -3, -3}};
+  const double cases[][4] = {{-3, -3, 3, -3}, {-2, -2, -2, 2}, {-3, 0, 3, 0},
+                             {1, 1, 1, 1},    {-3, -3, 3, 3},  {3, 3, -3, -3}};
   for (const auto& c : cases) {
     const double a[2] = {c[0], c[1]}, b[2] = {c[2], c[3]};
-    EXPECT_NEAR(kernels::line_integral_exact(g, a, b), kernels::line_integral_midpoint(g, a, b, 200000), 1e-6);
+    EXPECT_NEAR(kernels::line_integral_exact(g, a, b),
+                kernels::line_integral_midpoint(g, a, b, 200000), 1e-6);
   }
 }
 
@@ -105,13 +109,15 @@ TEST(MechanicalWork, UniformRampUphillMatchesClosedForm) {
   kernels::MechanicalWorkParams p;
   const double a[2] = {-5, 1}, b[2] = {5, 1};
   const double mg = p.mass * 9.81, L = 10;
-  const double expected = L * (mg * k + p.mu * mg + p.drag_force() * std::sqrt(1 + k * k) + p.epsilon);
+  const double expected =
+      L * (mg * k + p.mu * mg + p.drag_force() * std::sqrt(1 + k * k) + p.epsilon);
   EXPECT_NEAR(kernels::mechanical_work_segment(g, p, a, b), expected, 1e-9 * expected);
 }
 
 TEST(MechanicalWork, SteepDescentCostsOnlyEpsilonTimesLength) {
   constexpr double k = 0.5;
-  const Grid2 g = test::grid_from(21, 21, -10, 10, [](double x, double y) { return k * x + 0.0 * y; });
+  const Grid2 g =
+      test::grid_from(21, 21, -10, 10, [](double x, double y) { return k * x + 0.0 * y; });
   kernels::MechanicalWorkParams p;
   const double a[2] = {6, -2}, b[2] = {-6, 3};  // downhill in x
   const double len = std::hypot(12.0, 5.0);
@@ -122,7 +128,8 @@ TEST(MechanicalWork, DirectionMatters) {
   const Grid2 g = test::grid_from(21, 21, -10, 10, [](double x, double) { return 0.3 * x; });
   kernels::MechanicalWorkParams p;
   const double a[2] = {-3, 0}, b[2] = {3, 0};
-  EXPECT_GT(kernels::mechanical_work_segment(g, p, a, b), 10 * kernels::mechanical_work_segment(g, p, b, a));
+  EXPECT_GT(kernels::mechanical_work_segment(g, p, a, b),
+            10 * kernels::mechanical_work_segment(g, p, b, a));
 }
 
 TEST(MechanicalWork, CentimetreStepsAreConvergedWithinOnePercent) {
@@ -154,20 +161,21 @@ TEST(MechanicalWork, QuadraticRisesMatchSampledReference) {
   for (std::size_t i = 0; i < g.rows * g.cols; ++i) g.values.push_back(rng.uniform(-0.4, 0.6));
   std::vector<std::array<double, 4>> segs;
   for (int t = 0; t < 300; ++t)
-    segs.push_back({rng.uniform(-4, 5), rng.uniform(-3, 3.5), rng.uniform(-4, 5), rng.uniform(-3, 3.5)});
+    segs.push_back(
+        {rng.uniform(-4, 5), rng.uniform(-3, 3.5), rng.uniform(-4, 5), rng.uniform(-3, 3.5)});
   const double hx = g.hx(), hy = g.hy();
-  segs.push_back({-3, -2 + 5 * hy, 4.2, -2 + 5 * hy});              // along a grid line
-  segs.push_back({-3 + 7 * hx, -2, -3 + 7 * hx, 2.4});               // along a grid line
-  segs.push_back({-3, -2, -3 + 20 * hx, -2 + 20 * hy});              // through grid nodes
-  segs.push_back({0.1, 0.2, 0.1 + 3e-3, 0.2 - 2e-3});                // shorter than a step
-  segs.push_back({0.1, 0.2, 0.1, 0.2});                              // empty
-  segs.push_back({-9, -9, 9, 9});                                    // mostly off the map
+  segs.push_back({-3, -2 + 5 * hy, 4.2, -2 + 5 * hy});   // along a grid line
+  segs.push_back({-3 + 7 * hx, -2, -3 + 7 * hx, 2.4});   // along a grid line
+  segs.push_back({-3, -2, -3 + 20 * hx, -2 + 20 * hy});  // through grid nodes
+  segs.push_back({0.1, 0.2, 0.1 + 3e-3, 0.2 - 2e-3});    // shorter than a step
+  segs.push_back({0.1, 0.2, 0.1, 0.2});                  // empty
+  segs.push_back({-9, -9, 9, 9});                        // mostly off the map
   for (kernels::MechanicalWorkParams p : {kernels::MechanicalWorkParams{}, [] {
-         kernels::MechanicalWorkParams q;
-         q.max_step = 0.037;
-         q.mu = 0.05;
-         return q;
-       }()}) {
+                                            kernels::MechanicalWorkParams q;
+                                            q.max_step = 0.037;
+                                            q.mu = 0.05;
+                                            return q;
+                                          }()}) {
     for (const auto& s4 : segs) {
       const double a[2] = {s4[0], s4[1]}, b[2] = {s4[2], s4[3]};
       const double ref = kernels::mechanical_work_segment_sampled(g, p, a, b);
@@ -178,12 +186,14 @@ TEST(MechanicalWork, QuadraticRisesMatchSampledReference) {
 }
 
 TEST(MechanicalWork, MatchesIndependentReference) {
-  auto s = test::plane_scenario(random_grid(17, 31), {-2, -2}, {2, 2}, 0.5, CostType::MechanicalWork);
+  auto s =
+      test::plane_scenario(random_grid(17, 31), {-2, -2}, {2, 2}, 0.5, CostType::MechanicalWork);
   const auto p = make_work_problem(s);
   const std::vector<std::vector<double>> path = {{-2, -2}, {0.3, -1.7}, {1.1, 0.4}, {2, 2}};
   double cost = 0;
   for (std::size_t i = 1; i < path.size(); ++i)
-    cost += p.objective.motion_cost({path[i - 1][0], path[i - 1][1]}, {path[i][0], path[i][1]}).value;
+    cost +=
+        p.objective.motion_cost({path[i - 1][0], path[i - 1][1]}, {path[i][0], path[i][1]}).value;
   EXPECT_NEAR(cost, test::ref_path_cost(s, path, 1e-3), 0.01 * cost);
 }
 

@@ -1,6 +1,8 @@
 // Every point index (brute force, nanoflann's dynamic tree, the rebuilt static
 // tree under two tail policies) against an independent brute force, for every
 // query type, in the dimensions the planners use, on fixed-seed random points.
+#include "carrt/spatial/kd_index.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include <vector>
 
 #include "carrt/kernels/rng.hpp"
-#include "carrt/spatial/kd_index.hpp"
 
 namespace carrt::spatial {
 namespace {
@@ -30,7 +31,8 @@ class PointIndexTest : public ::testing::Test {
   using Point = typename Index::Point;
 
   /// The members ordered by (distance, id): the order every radius result must have.
-  std::vector<std::uint32_t> by_distance(const std::vector<std::uint32_t>& members, const double* q) const {
+  std::vector<std::uint32_t> by_distance(const std::vector<std::uint32_t>& members,
+                                         const double* q) const {
     std::vector<std::uint32_t> sorted = members;
     std::sort(sorted.begin(), sorted.end(), [&](std::uint32_t a, std::uint32_t b) {
       const double da = dist2<kDim>(pts_[a], q), db = dist2<kDim>(pts_[b], q);
@@ -39,10 +41,13 @@ class PointIndexTest : public ::testing::Test {
     return sorted;
   }
 
-  void check_queries(const Index& index, const std::vector<std::uint32_t>& members, const double* q, double r) {
+  void check_queries(const Index& index, const std::vector<std::uint32_t>& members, const double* q,
+                     double r) {
     std::vector<std::uint32_t> out;
     const std::vector<std::uint32_t> sorted = by_distance(members, q);
-    const auto is_member = [&](std::uint32_t id) { return std::find(members.begin(), members.end(), id) != members.end(); };
+    const auto is_member = [&](std::uint32_t id) {
+      return std::find(members.begin(), members.end(), id) != members.end();
+    };
 
     // Nearest: ties may resolve to any of the closest ids, so compare distances.
     const std::uint32_t got_nearest = index.nearest(q);
@@ -62,7 +67,8 @@ class PointIndexTest : public ::testing::Test {
       ASSERT_EQ(out.size(), std::min(k, members.size()));
       for (std::size_t i = 0; i < out.size(); ++i) {
         EXPECT_TRUE(is_member(out[i]));
-        EXPECT_EQ(dist2<kDim>(pts_[out[i]], q), dist2<kDim>(pts_[sorted[i]], q)) << "k=" << k << " i=" << i;
+        EXPECT_EQ(dist2<kDim>(pts_[out[i]], q), dist2<kDim>(pts_[sorted[i]], q))
+            << "k=" << k << " i=" << i;
         if (i > 0) {
           const double prev = dist2<kDim>(pts_[out[i - 1]], q), cur = dist2<kDim>(pts_[out[i]], q);
           EXPECT_TRUE(prev < cur || (prev == cur && out[i - 1] < out[i]));
@@ -74,10 +80,13 @@ class PointIndexTest : public ::testing::Test {
   std::vector<Point> pts_;  // grows without reserve(), so the arena reallocates under the index
 };
 
-using Implementations = ::testing::Types<
-    BruteForceIndex<2>, DynamicIndex<2>, RebuildIndex<2>, RebuildIndex<2, 8, 2>, ForestIndex<2>, ForestIndex<2, 3>,  //
-    BruteForceIndex<5>, DynamicIndex<5>, RebuildIndex<5>, RebuildIndex<5, 8, 2>, ForestIndex<5>, ForestIndex<5, 3>,  //
-    BruteForceIndex<10>, DynamicIndex<10>, RebuildIndex<10>, RebuildIndex<10, 8, 2>, ForestIndex<10>, ForestIndex<10, 3>>;
+using Implementations =
+    ::testing::Types<BruteForceIndex<2>, DynamicIndex<2>, RebuildIndex<2>, RebuildIndex<2, 8, 2>,
+                     ForestIndex<2>, ForestIndex<2, 3>,  //
+                     BruteForceIndex<5>, DynamicIndex<5>, RebuildIndex<5>, RebuildIndex<5, 8, 2>,
+                     ForestIndex<5>, ForestIndex<5, 3>,  //
+                     BruteForceIndex<10>, DynamicIndex<10>, RebuildIndex<10>,
+                     RebuildIndex<10, 8, 2>, ForestIndex<10>, ForestIndex<10, 3>>;
 TYPED_TEST_SUITE(PointIndexTest, Implementations);
 
 // Random points, half of them indexed (as T indexes a subset of T_e), queried
@@ -187,7 +196,8 @@ TEST(EmitSorted, InsertionSortGivesTheCanonicalOrder) {
     const auto n = static_cast<std::size_t>(trial % (detail::kInsertionSortMax + 8));
     std::vector<detail::Match> m;
     for (std::size_t i = 0; i < n; ++i) {
-      const double d2 = trial % 3 == 0 ? std::floor(rng.uniform(0, 4)) : rng.uniform(0, 1e3);  // ties / none
+      const double d2 =
+          trial % 3 == 0 ? std::floor(rng.uniform(0, 4)) : rng.uniform(0, 1e3);  // ties / none
       m.emplace_back(static_cast<std::size_t>(rng.uniform(0, 4e9)), d2);
     }
     if (trial % 50 == 7 && n > 0) m[n / 2].second = -0.0;  // equal to +0.0: a tie

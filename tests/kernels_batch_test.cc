@@ -3,8 +3,8 @@
 
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -44,7 +44,8 @@ bool rel_near(double a, double b, double rel) {
 }
 
 template <class Model>
-void check_rollouts(const Model& model, double (*step_ref)(const Model&, double, double, double, double)) {
+void check_rollouts(const Model& model,
+                    double (*step_ref)(const Model&, double, double, double, double)) {
   const PlanarFeasibility feas = scene();
   UnicycleParams up;
   up.t_max = 4.0;
@@ -58,21 +59,23 @@ void check_rollouts(const Model& model, double (*step_ref)(const Model&, double,
     for (std::size_t l = 0; l < W; ++l) {
       theta[l] = rng.uniform(-3.1, 3.1);
       for (std::size_t j = 0; j < m; ++j) {
-        prim[l * 2 * m + 2 * j] = rng.uniform(-2.5, 2.5);     // beyond u_max: clamped
+        prim[l * 2 * m + 2 * j] = rng.uniform(-2.5, 2.5);      // beyond u_max: clamped
         prim[l * 2 * m + 2 * j + 1] = rng.uniform(-0.5, 5.0);  // beyond [0, t_max]: clamped
       }
       ptr[l] = &prim[l * 2 * m];
     }
     const std::size_t count = 1 + static_cast<std::size_t>(trial) % W;
     const double x0 = -10, y0 = 2;
-    rollout_unicycle_batch(up, x0, y0, theta.data(), ptr.data(), count, m, feas, model, cost.data(), ex.data(),
-                           ey.data());
+    rollout_unicycle_batch(up, x0, y0, theta.data(), ptr.data(), count, m, feas, model, cost.data(),
+                           ex.data(), ey.data());
     for (std::size_t l = 0; l < count; ++l) {
       std::vector<double> pts;
       const double ref = rollout_unicycle(
-          up, x0, y0, theta[l], ptr[l], m, [&](double a, double b, double c, double d) { return step_ref(model, a, b, c, d); },
+          up, x0, y0, theta[l], ptr[l], m,
+          [&](double a, double b, double c, double d) { return step_ref(model, a, b, c, d); },
           [&](double x, double y) { return feas.free(x, y); }, &pts);
-      EXPECT_TRUE(rel_near(cost[l], ref, 1e-9)) << trial << "/" << l << ": " << cost[l] << " vs " << ref;
+      EXPECT_TRUE(rel_near(cost[l], ref, 1e-9))
+          << trial << "/" << l << ": " << cost[l] << " vs " << ref;
       if (std::isinf(ref)) {
         ++infeasible;
         continue;
@@ -85,10 +88,12 @@ void check_rollouts(const Model& model, double (*step_ref)(const Model&, double,
 }
 
 double integral_step_ref(const IntegralStepCost& m, double x0, double y0, double x1, double y1) {
-  return (0.5 * (m.map->sample(x0, y0) + m.map->sample(x1, y1)) + m.epsilon) * std::hypot(x1 - x0, y1 - y0);
+  return (0.5 * (m.map->sample(x0, y0) + m.map->sample(x1, y1)) + m.epsilon) *
+         std::hypot(x1 - x0, y1 - y0);
 }
 double work_step_ref(const WorkStepCost& m, double x0, double y0, double x1, double y1) {
-  return mechanical_work_step(m.params, std::hypot(x1 - x0, y1 - y0), m.height->sample(x1, y1) - m.height->sample(x0, y0));
+  return mechanical_work_step(m.params, std::hypot(x1 - x0, y1 - y0),
+                              m.height->sample(x1, y1) - m.height->sample(x0, y0));
 }
 
 // simd::gather uses the hardware gather on AVX2 / AVX-512 (intrinsics, not
@@ -99,11 +104,13 @@ TEST(SimdGather, LoadsEachLanesElement) {
   Rng rng(17, 0);
   for (int trial = 0; trial < 200; ++trial) {
     std::array<std::int64_t, simd::kLanes> idx{};
-    for (auto& i : idx) i = static_cast<std::int64_t>(rng.uniform() * static_cast<double>(v.size() - 1));
+    for (auto& i : idx)
+      i = static_cast<std::int64_t>(rng.uniform() * static_cast<double>(v.size() - 1));
     const simd::Batch b = simd::gather(v.data(), simd::Index::load_unaligned(idx.data()));
     std::array<double, simd::kLanes> out{};
     simd::store(b, out.data());
-    for (std::size_t l = 0; l < simd::kLanes; ++l) ASSERT_EQ(out[l], v[static_cast<std::size_t>(idx[l])]) << "lane " << l;
+    for (std::size_t l = 0; l < simd::kLanes; ++l)
+      ASSERT_EQ(out[l], v[static_cast<std::size_t>(idx[l])]) << "lane " << l;
   }
 }
 
@@ -123,7 +130,8 @@ TEST(SimdGather, PairLoadsEachLanesWord) {
   Rng rng(19, 0);
   for (int trial = 0; trial < 200; ++trial) {
     std::array<std::int64_t, simd::kLanes> idx{};
-    for (auto& i : idx) i = static_cast<std::int64_t>(rng.uniform() * static_cast<double>(w.size() - 1));
+    for (auto& i : idx)
+      i = static_cast<std::int64_t>(rng.uniform() * static_cast<double>(w.size() - 1));
     simd::Batch l, h;
     simd::gather_pair(w.data(), simd::Index::load_unaligned(idx.data()), l, h);
     std::array<double, simd::kLanes> ol{}, oh{};
@@ -154,7 +162,8 @@ TEST(PairGrid, LookupsMatchGridWithinSinglePrecision) {
     g.ymin = -2;
     g.ymax = 3;
     Rng rng(23, 0);
-    for (std::size_t i = 0; i < g.rows * g.cols; ++i) g.values.push_back(magnitude * rng.uniform(-1, 1));
+    for (std::size_t i = 0; i < g.rows * g.cols; ++i)
+      g.values.push_back(magnitude * rng.uniform(-1, 1));
     const PairGrid2 pg(g);
     const double largest = magnitude;
     for (int trial = 0; trial < 100; ++trial) {
@@ -228,7 +237,8 @@ TEST(PolylineBatch, WorkMatchesScalarAndApproximatesExactCost) {
   check_polylines(model);
   const double pts[] = {-12, -3, -2, 9, 7, 1, 13, 12};
   double exact = 0;
-  for (int i = 1; i < 4; ++i) exact += mechanical_work_segment(g, MechanicalWorkParams{}, &pts[2 * i - 2], &pts[2 * i]);
+  for (int i = 1; i < 4; ++i)
+    exact += mechanical_work_segment(g, MechanicalWorkParams{}, &pts[2 * i - 2], &pts[2 * i]);
   EXPECT_NEAR(polyline_cost(model, pts, 4), exact, 1e-3 * exact);
 }
 

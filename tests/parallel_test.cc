@@ -110,7 +110,8 @@ TEST(ParallelDeterminism, SameSeedSamePathForAnyThreadCountAndRoundSize) {
       auto settings = iterations(500, threads, 9);
       settings.round_samples = round;
       const auto r = plan(s, kind, settings);
-      EXPECT_EQ(r.path, base.path) << planner_name(kind) << " threads " << threads << " round " << round;
+      EXPECT_EQ(r.path, base.path)
+          << planner_name(kind) << " threads " << threads << " round " << round;
       EXPECT_EQ(r.cost, base.cost);
       EXPECT_EQ(r.stats.vertices_te, base.stats.vertices_te);
     }
@@ -143,7 +144,7 @@ TEST(ParallelReader, EverySnapshotIsAValidPathWithItsExactCost) {
   std::atomic<bool> done{false};
   PlanResult result;
   tbb::task_arena solving(1, 0);  // one worker thread, no slot for this thread
-  std::atomic<bool> go{false};  // orders the set-up before the solve for ThreadSanitizer too
+  std::atomic<bool> go{false};    // orders the set-up before the solve for ThreadSanitizer too
   // The enqueue's hand-over happens inside the uninstrumented libtbb: without this
   // edge ThreadSanitizer takes the worker's first loads of `go` for races with its
   // construction.
@@ -243,7 +244,8 @@ TEST(ParallelKdIndex, ConcurrentRadiusQueriesMatchSerialOnes) {
     // ThreadSanitizer sees their start and join, which it cannot in Debian's oneTBB.
     auto queries = [&](std::size_t first) {
       std::vector<spatial::detail::Match> scratch;
-      for (std::size_t q = first; q < parallel.size(); q += 2) index.radius(pts[q * 7].data(), 1.3, parallel[q], scratch);
+      for (std::size_t q = first; q < parallel.size(); q += 2)
+        index.radius(pts[q * 7].data(), 1.3, parallel[q], scratch);
     };
     std::jthread a(queries, 0), b(queries, 1);
   }

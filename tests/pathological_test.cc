@@ -23,8 +23,8 @@
 
 namespace {
 
-using carrt::test::read_text;
 using carrt::test::quoted;
+using carrt::test::read_text;
 
 namespace fs = std::filesystem;
 using nlohmann::json;

@@ -113,7 +113,8 @@ TEST(ChooseParent, FirstFreeByTotalMatchesTheStableSortWalk) {
     std::vector<C> cand(n);
     std::vector<bool> free_if_checked(n);
     for (std::size_t i = 0; i < n; ++i) {
-      cand[i].total = static_cast<double>(rng() % levels) + (rng() % 4 == 0 ? std::numeric_limits<double>::infinity() : 0.0);
+      cand[i].total = static_cast<double>(rng() % levels) +
+                      (rng() % 4 == 0 ? std::numeric_limits<double>::infinity() : 0.0);
       const auto state = rng() % 6;
       cand[i].valid = state == 0 ? 0 : state == 1 ? 1 : -1;
       free_if_checked[i] = static_cast<double>(rng() % 1000) < 1000.0 * p_free;
@@ -143,7 +144,8 @@ TEST(ChooseParent, FirstFreeByTotalMatchesTheStableSortWalk) {
       });
       ASSERT_EQ(chosen, expected) << "trial " << trial << " picks " << picks;
       ASSERT_EQ(checks, ref_checks) << "trial " << trial << " picks " << picks;
-      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(got[i].valid, ref[i].valid) << "trial " << trial;
+      for (std::size_t i = 0; i < n; ++i)
+        ASSERT_EQ(got[i].valid, ref[i].valid) << "trial " << trial;
       if (picks == 4 && !order.empty()) ++sorted_walks;
     }
   }
@@ -249,7 +251,8 @@ TEST_P(DeterminismCe, SameSeedSameResultAcrossThreadCounts) {
   EXPECT_NE(a.path, c.path);
 }
 
-INSTANTIATE_TEST_SUITE_P(Baselines, DeterminismCe, ::testing::Values(PlannerKind::Scerrt, PlannerKind::Tcerrt),
+INSTANTIATE_TEST_SUITE_P(Baselines, DeterminismCe,
+                         ::testing::Values(PlannerKind::Scerrt, PlannerKind::Tcerrt),
                          [](const auto& param_info) { return test::test_name(param_info.param); });
 
 TEST(Settings, InvalidValuesAreErrors) {
@@ -289,9 +292,11 @@ TEST(Solve, CheckpointsRecordTheStateAtEachRequestedTime) {
     EXPECT_EQ(c.cost, r.cost);
     EXPECT_LT(c.t, c.at);
   }
-  if (r.checkpoints[0].solved) {  // then its cost is one of the trace's, at or before that iteration
+  if (r.checkpoints[0]
+          .solved) {  // then its cost is one of the trace's, at or before that iteration
     bool found = false;
-    for (const auto& e : r.trace) found |= e.cost == r.checkpoints[0].cost && e.iterations <= r.checkpoints[0].iterations;
+    for (const auto& e : r.trace)
+      found |= e.cost == r.checkpoints[0].cost && e.iterations <= r.checkpoints[0].iterations;
     EXPECT_TRUE(found);
   }
   settings.checkpoints_s = {2.0, 1.0};

@@ -31,9 +31,7 @@ PlannerSettings settings(PlannerKind, std::uint64_t iterations) {
   return s;
 }
 
-const PhaseStats& at(const Profile& p, Phase ph) {
-  return p[ph];
-}
+const PhaseStats& at(const Profile& p, Phase ph) { return p[ph]; }
 
 class ProfileConsistency : public ::testing::TestWithParam<PlannerKind> {};
 

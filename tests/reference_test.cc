@@ -21,10 +21,11 @@ using Path = std::vector<std::vector<double>>;
 constexpr std::size_t kCells = 61;
 constexpr double kLo = -15, kHi = 15;
 
-PlaneScenario constant_scenario(double c, std::array<double, 2> start, std::array<double, 2> goal, double radius,
-                                CostType type = CostType::Integral) {
-  return test::plane_scenario(test::grid_from(kCells, kCells, kLo, kHi, [c](double, double) { return c; }), start,
-                              goal, radius, type);
+PlaneScenario constant_scenario(double c, std::array<double, 2> start, std::array<double, 2> goal,
+                                double radius, CostType type = CostType::Integral) {
+  return test::plane_scenario(
+      test::grid_from(kCells, kCells, kLo, kHi, [c](double, double) { return c; }), start, goal,
+      radius, type);
 }
 
 double dist(const std::array<double, 2>& a, const std::array<double, 2>& b) {
@@ -63,7 +64,9 @@ TEST(Reference, ConstantMapGivesTheStraightLine) {
 TEST(Reference, LargerNeighbourhoodsNeverGiveACostlierLatticePath) {
   // The move sets are nested (8 within 16 within 32), so Dijkstra's optimum can only drop.
   const PlaneScenario s = test::plane_scenario(
-      test::grid_from(kCells, kCells, kLo, kHi, [](double x, double y) { return 1.0 + 0.5 * std::sin(0.4 * x) * std::cos(0.3 * y); }),
+      test::grid_from(
+          kCells, kCells, kLo, kHi,
+          [](double x, double y) { return 1.0 + 0.5 * std::sin(0.4 * x) * std::cos(0.3 * y); }),
       {-11, -7}, {9, 12}, 0.5);
   double previous = std::numeric_limits<double>::infinity();
   for (const int nb : {8, 16, 32}) {
@@ -132,7 +135,8 @@ PlaneScenario ridge_scenario() {
     const double fade = 1 - t * t * (3 - 2 * t);
     return 1.0 + 40.0 * std::exp(-x * x / 2) * fade;
   };
-  return test::plane_scenario(test::grid_from(kCells, kCells, kLo, kHi, cost), {-5, -4}, {5, -4}, 0.5);
+  return test::plane_scenario(test::grid_from(kCells, kCells, kLo, kHi, cost), {-5, -4}, {5, -4},
+                              0.5);
 }
 
 TEST(Reference, HighCostRidgeIsGoneAround) {
@@ -165,7 +169,8 @@ TEST(Reference, FlatTerrainMechanicalWorkGivesTheStraightLine) {
   const ReferenceResult r = reference_solve(s, {});
   expect_consistent(s, r);
   const auto& w = s.work;
-  const double per_metre = w.mu * w.mass * kernels::MechanicalWorkParams::kGravity + w.drag_force() + s.epsilon;
+  const double per_metre =
+      w.mu * w.mass * kernels::MechanicalWorkParams::kGravity + w.drag_force() + s.epsilon;
   const double optimum = per_metre * (dist(start, goal) - 0.5);
   EXPECT_NEAR(r.cost, optimum, 1e-3 * optimum);
 }
@@ -175,7 +180,8 @@ TEST(Reference, IsDeterministicWhateverTheThreadCount) {
     ReferenceSettings one, two;
     one.threads = 1;
     two.threads = 2;
-    const ReferenceResult a = reference_solve(s, one), b = reference_solve(s, one), c = reference_solve(s, two);
+    const ReferenceResult a = reference_solve(s, one), b = reference_solve(s, one),
+                          c = reference_solve(s, two);
     EXPECT_EQ(a.path, b.path);
     EXPECT_EQ(a.path, c.path);
     EXPECT_EQ(a.cost, b.cost);

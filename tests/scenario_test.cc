@@ -1,6 +1,8 @@
 // In-process tests of the scenario loader: CSV grids (values, layout, CRLF,
 // errors), the bilinear map (exact at grid points, clamped outside), the "gp"
 // map (reproducible, rescaled to its range), and the shipped scenarios.
+#include "carrt/engine/scenario.hpp"
+
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -11,15 +13,14 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <variant>
 #include <sstream>
 #include <streambuf>
 #include <string>
+#include <variant>
 #include <vector>
 
-#include "carrt/engine/errors.hpp"
 #include "carrt/engine/arm_scenario.hpp"
-#include "carrt/engine/scenario.hpp"
+#include "carrt/engine/errors.hpp"
 #include "test_support.hpp"
 
 namespace carrt {
@@ -30,7 +31,6 @@ using nlohmann::json;
 
 class ScenarioTest : public carrt::test::TempDirTest {
  protected:
-
   fs::path write(const std::string& name, const std::string& text) const {
     const fs::path p = dir_ / name;
     std::ofstream out(p, std::ios::binary);
@@ -48,7 +48,6 @@ class ScenarioTest : public carrt::test::TempDirTest {
     }
     return "";
   }
-
 };
 
 const double unit_bounds[2][2] = {{0.0, 1.0}, {0.0, 1.0}};
@@ -83,7 +82,8 @@ TEST_F(ScenarioTest, CsvLayoutRowZeroIsYmin) {
 TEST_F(ScenarioTest, CsvAcceptsCrlfSpacesAndBlankLines) {
   const auto lf = read_grid_csv(write("lf.csv", "0.5,1.5,2.5\n3,4,5e-1\n"), unit_bounds);
   const auto crlf = read_grid_csv(write("crlf.csv", "0.5,1.5,2.5\r\n3,4,5e-1\r\n"), unit_bounds);
-  const auto loose = read_grid_csv(write("loose.csv", "\r\n 0.5 , 1.5,\t2.5 \r\n\r\n3,4,5e-1"), unit_bounds);
+  const auto loose =
+      read_grid_csv(write("loose.csv", "\r\n 0.5 , 1.5,\t2.5 \r\n\r\n3,4,5e-1"), unit_bounds);
   ASSERT_EQ(crlf.rows, 2u);
   ASSERT_EQ(crlf.cols, 3u);
   EXPECT_EQ(crlf.values, lf.values);
@@ -110,7 +110,8 @@ TEST_F(ScenarioTest, CsvErrorsNameTheProblem) {
 }
 
 TEST_F(ScenarioTest, CsvRoundTrip) {
-  const auto g = test::grid_from(4, 5, 0.0, 2.0, [](double x, double y) { return 0.25 * x + 0.5 * y; });
+  const auto g =
+      test::grid_from(4, 5, 0.0, 2.0, [](double x, double y) { return 0.25 * x + 0.5 * y; });
   write_grid_csv(dir_ / "rt.csv", g);
   const double b[2][2] = {{0.0, 2.0}, {0.0, 2.0}};
   const auto back = read_grid_csv(dir_ / "rt.csv", b);
@@ -176,9 +177,10 @@ TEST_F(ScenarioTest, QueriesOutsideTheBoundsClampToTheEdge) {
 // ---- "gp" maps ----
 
 PlaneScenario gp_scenario(std::uint64_t seed, const char* cost_type = "integral") {
-  return scenario_from_json(plane_json({{"type", "gp"}, {"seed", seed}, {"resolution", 0.25}, {"length_scale", 1.5}},
-                                       cost_type),
-                            fs::path());
+  return scenario_from_json(
+      plane_json({{"type", "gp"}, {"seed", seed}, {"resolution", 0.25}, {"length_scale", 1.5}},
+                 cost_type),
+      fs::path());
 }
 
 TEST_F(ScenarioTest, GpMapIsReproducibleAndSpansItsRange) {
@@ -187,19 +189,23 @@ TEST_F(ScenarioTest, GpMapIsReproducibleAndSpansItsRange) {
   ASSERT_EQ(a.map->rows, 25u);  // (4 - -2) / 0.25 + 1
   ASSERT_EQ(a.map->cols, 41u);  // 10 / 0.25 + 1
   ASSERT_EQ(a.map->values.size(), b.map->values.size());
-  EXPECT_EQ(std::memcmp(a.map->values.data(), b.map->values.data(), a.map->values.size() * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(a.map->values.data(), b.map->values.data(),
+                        a.map->values.size() * sizeof(double)),
+            0);
   EXPECT_DOUBLE_EQ(a.map->min_value(), 0.05);
   EXPECT_DOUBLE_EQ(a.map->max_value(), 1.05);
 }
 
 TEST_F(ScenarioTest, GpMapHonoursRange) {
-  json j = plane_json({{"type", "gp"}, {"seed", 3}, {"resolution", 0.5}, {"range", {-1.0, 2.0}}}, "mechanical_work");
+  json j = plane_json({{"type", "gp"}, {"seed", 3}, {"resolution", 0.5}, {"range", {-1.0, 2.0}}},
+                      "mechanical_work");
   const PlaneScenario s = scenario_from_json(j, fs::path());
   EXPECT_DOUBLE_EQ(s.map->min_value(), -1.0);
   EXPECT_DOUBLE_EQ(s.map->max_value(), 2.0);
   // A negative range is a negative cost map: rejected for the integral cost.
   j["cost"]["type"] = "integral";
-  EXPECT_NE(error_of([&] { scenario_from_json(j, fs::path()); }).find("negative"), std::string::npos);
+  EXPECT_NE(error_of([&] { scenario_from_json(j, fs::path()); }).find("negative"),
+            std::string::npos);
 }
 
 TEST_F(ScenarioTest, GpMapsOfDifferentSeedsDiffer) {
@@ -223,22 +229,28 @@ TEST_F(ScenarioTest, GaussianProcessGridIsDeterministic) {
 TEST_F(ScenarioTest, GpMapWithTinyLengthScaleIsFinite) {
   // The square of the length scale underflows to 0; the field is then white noise.
   const PlaneScenario s = scenario_from_json(
-      plane_json({{"type", "gp"}, {"seed", 4}, {"resolution", 1.0}, {"length_scale", 1e-200}}), fs::path());
+      plane_json({{"type", "gp"}, {"seed", 4}, {"resolution", 1.0}, {"length_scale", 1e-200}}),
+      fs::path());
   for (double v : s.map->values) ASSERT_TRUE(std::isfinite(v));
   EXPECT_DOUBLE_EQ(s.map->min_value(), 0.05);
   EXPECT_DOUBLE_EQ(s.map->max_value(), 1.05);
 }
 
 TEST_F(ScenarioTest, GpMapTooFineIsRefusedBeforeAllocating) {
-  const json skinny = plane_json(
-      {{"type", "gp"}, {"seed", 1}, {"resolution", 0.001}, {"bounds", {{0.0, 1000.0}, {0.0, 0.001}}}});
-  EXPECT_NE(error_of([&] { scenario_from_json(skinny, fs::path()); }).find("'cost.map.resolution'"), std::string::npos);
+  const json skinny = plane_json({{"type", "gp"},
+                                  {"seed", 1},
+                                  {"resolution", 0.001},
+                                  {"bounds", {{0.0, 1000.0}, {0.0, 0.001}}}});
+  EXPECT_NE(error_of([&] { scenario_from_json(skinny, fs::path()); }).find("'cost.map.resolution'"),
+            std::string::npos);
   const json dense = plane_json({{"type", "gp"}, {"seed", 1}, {"resolution", 1e-4}});
-  EXPECT_NE(error_of([&] { scenario_from_json(dense, fs::path()); }).find("too fine"), std::string::npos);
+  EXPECT_NE(error_of([&] { scenario_from_json(dense, fs::path()); }).find("too fine"),
+            std::string::npos);
 }
 
 TEST_F(ScenarioTest, GpSeedAcceptsTheWholeUnsignedRange) {
-  const json j = plane_json({{"type", "gp"}, {"seed", json::parse("18446744073709551615")}, {"resolution", 1.0}});
+  const json j = plane_json(
+      {{"type", "gp"}, {"seed", json::parse("18446744073709551615")}, {"resolution", 1.0}});
   PlaneScenario s;
   ASSERT_NO_THROW(s = scenario_from_json(j, fs::path()));
   EXPECT_EQ(s.map->values.size(), 11u * 7u);
@@ -246,8 +258,9 @@ TEST_F(ScenarioTest, GpSeedAcceptsTheWholeUnsignedRange) {
 
 TEST_F(ScenarioTest, GpSeedMustBeANonNegativeInteger) {
   for (const json& seed : {json(-1), json(1.5), json("7")}) {
-    const std::string m =
-        error_of([&] { scenario_from_json(plane_json({{"type", "gp"}, {"seed", seed}}), fs::path()); });
+    const std::string m = error_of([&] {
+      scenario_from_json(plane_json({{"type", "gp"}, {"seed", seed}}), fs::path());
+    });
     EXPECT_NE(m.find("'cost.map.seed'"), std::string::npos) << seed.dump() << ": " << m;
   }
 }
@@ -295,12 +308,20 @@ TEST_F(ScenarioTest, FromJsonErrorsNameTheField) {
     return error_of([&] { scenario_from_json(j, dir_); });
   };
   EXPECT_NE(msg([](json& j) { j.erase("start"); }).find("'start': missing"), std::string::npos);
-  EXPECT_NE(msg([](json& j) { j["goal"].erase("radius"); }).find("'goal.radius': missing"), std::string::npos);
-  EXPECT_NE(msg([](json& j) { j["goal"]["radius"] = 0; }).find("'goal.radius': must be > 0"), std::string::npos);
-  EXPECT_NE(msg([](json& j) { j["cost"]["epsilon"] = -1; }).find("'cost.epsilon'"), std::string::npos);
-  EXPECT_NE(msg([](json& j) { j["robot"] = {{"type", "unicycle"}, {"speed", 0}}; }).find("'robot.speed'"),
+  EXPECT_NE(msg([](json& j) { j["goal"].erase("radius"); }).find("'goal.radius': missing"),
             std::string::npos);
-  EXPECT_NE(msg([](json& j) { j["start"] = {20.0, 0.0}; }).find("'start': outside"), std::string::npos);
+  EXPECT_NE(msg([](json& j) { j["goal"]["radius"] = 0; }).find("'goal.radius': must be > 0"),
+            std::string::npos);
+  EXPECT_NE(msg([](json& j) { j["cost"]["epsilon"] = -1; }).find("'cost.epsilon'"),
+            std::string::npos);
+  EXPECT_NE(msg([](json& j) {
+              j["robot"] = {{"type", "unicycle"}, {"speed", 0}};
+            }).find("'robot.speed'"),
+            std::string::npos);
+  EXPECT_NE(msg([](json& j) {
+              j["start"] = {20.0, 0.0};
+            }).find("'start': outside"),
+            std::string::npos);
   EXPECT_NE(msg([](json& j) { j = json::array(); }).find("(top level)"), std::string::npos);
 }
 
@@ -317,7 +338,8 @@ TEST_F(ScenarioTest, LoadScenarioErrorsNameTheFile) {
   EXPECT_NE(missing.find("nope.json"), std::string::npos);
   EXPECT_NE(missing.find("cannot be read"), std::string::npos);
   write("bad.json", "{ \"a\": ");
-  EXPECT_NE(error_of([&] { load_scenario(dir_ / "bad.json"); }).find("malformed JSON"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_scenario(dir_ / "bad.json"); }).find("malformed JSON"),
+            std::string::npos);
   write("s.json", plane_json({{"file", "m.csv"}}).dump());
   const std::string no_csv = error_of([&] { load_scenario(dir_ / "s.json"); });
   EXPECT_NE(no_csv.find("s.json"), std::string::npos);
@@ -330,7 +352,8 @@ TEST_F(ScenarioTest, ShippedScenariosLoad) {
   for (const auto& e : fs::directory_iterator(CARRT_SCENARIO_DIR)) {
     if (e.path().extension() != ".json") continue;
     SCOPED_TRACE(e.path().string());
-    if (std::holds_alternative<ArmScenario>(load_any_scenario(e.path()))) continue;  // arm_test.cc, shipped_scenarios_test.cc
+    if (std::holds_alternative<ArmScenario>(load_any_scenario(e.path())))
+      continue;  // arm_test.cc, shipped_scenarios_test.cc
     PlaneScenario s;
     ASSERT_NO_THROW(s = load_scenario(e.path()));
     EXPECT_EQ(s.name, e.path().stem().string());
@@ -355,7 +378,8 @@ TEST_F(ScenarioTest, ShippedP1S1IsA301By301Costmap) {
 }  // namespace
 }  // namespace carrt
 
-// ---- hostile input: the loader's limits (docs/scenario-format.md, "Limits"; docs/hardening.md) ----
+// ---- hostile input: the loader's limits (docs/scenario-format.md, "Limits";
+//      docs/hardening.md) ----
 
 namespace carrt {
 namespace {
@@ -387,7 +411,9 @@ TEST_F(ScenarioTest, CsvFromAStreamMatchesTheFileReader) {
   EXPECT_EQ(from_stream.cols, from_file.cols);
   EXPECT_EQ(from_stream.values, from_file.values);
   std::istringstream bad("1,2\n3,x\n");
-  EXPECT_NE(error_of([&] { read_grid_csv(bad, unit_bounds, "in-memory"); }).find("grid file 'in-memory': row 2, column 2"),
+  EXPECT_NE(error_of([&] {
+              read_grid_csv(bad, unit_bounds, "in-memory");
+            }).find("grid file 'in-memory': row 2, column 2"),
             std::string::npos);
 }
 
@@ -424,7 +450,9 @@ TEST_F(ScenarioTest, GridWithMoreValuesThanTheLimitIsRejected) {
   EndlessCsv endless(5000);
   std::istream in(&endless);
   const std::string m = error_of([&] { read_grid_csv(in, unit_bounds, "endless"); });
-  EXPECT_NE(m.find("grid file 'endless': more than the limit of 25000000 values"), std::string::npos) << m;
+  EXPECT_NE(m.find("grid file 'endless': more than the limit of 25000000 values"),
+            std::string::npos)
+      << m;
 }
 
 TEST_F(ScenarioTest, ScenarioFileAboveTheByteLimitIsRejected) {
@@ -454,28 +482,35 @@ TEST_F(ScenarioTest, NumbersAboveTheMagnitudeLimitAreRejected) {
     edit(j);
     return error_of([&] { scenario_from_json(j, dir_); });
   };
-  EXPECT_NE(msg([](json& j) { j["space"]["bounds"] = {{-1e300, 1e300}, {-2.0, 4.0}}; })
-                .find("'space.bounds[0][0]': magnitude above the limit of 1e15"),
+  EXPECT_NE(msg([](json& j) {
+              j["space"]["bounds"] = {{-1e300, 1e300}, {-2.0, 4.0}};
+            }).find("'space.bounds[0][0]': magnitude above the limit of 1e15"),
             std::string::npos);
-  EXPECT_NE(msg([](json& j) { j["cost"]["epsilon"] = 1e16; }).find("'cost.epsilon': magnitude"), std::string::npos);
+  EXPECT_NE(msg([](json& j) { j["cost"]["epsilon"] = 1e16; }).find("'cost.epsilon': magnitude"),
+            std::string::npos);
   EXPECT_NO_THROW(scenario_from_json(plane_json({{"file", "m.csv"}}), dir_));
   write("huge.csv", "1,1\n1,1e16\n");
-  EXPECT_NE(error_of([&] { read_grid_csv(dir_ / "huge.csv", unit_bounds); }).find("row 2, column 2: magnitude"),
+  EXPECT_NE(error_of([&] {
+              read_grid_csv(dir_ / "huge.csv", unit_bounds);
+            }).find("row 2, column 2: magnitude"),
             std::string::npos);
   write("ok.csv", "1e12,1e12\n1e12,1e15\n");
   EXPECT_NO_THROW(read_grid_csv(dir_ / "ok.csv", unit_bounds));
 }
 
 TEST_F(ScenarioTest, ValidateRejectsInfiniteBoundsAndHugeMapValuesOfInMemoryScenarios) {
-  auto s = test::plane_scenario(test::grid_from(3, 3, 0.0, 10.0, [](double, double) { return 1.0; }), {1, 1}, {9, 9});
+  auto s = test::plane_scenario(
+      test::grid_from(3, 3, 0.0, 10.0, [](double, double) { return 1.0; }), {1, 1}, {9, 9});
   EXPECT_NO_THROW(s.validate());
   auto wide = s;
   wide.lo[0] = -std::numeric_limits<double>::infinity();
-  EXPECT_NE(error_of([&] { wide.validate(); }).find("'space.bounds': magnitude"), std::string::npos);
+  EXPECT_NE(error_of([&] { wide.validate(); }).find("'space.bounds': magnitude"),
+            std::string::npos);
   auto huge = s;
   huge.map = std::make_shared<const kernels::Grid2>(
       test::grid_from(3, 3, 0.0, 10.0, [](double, double) { return 1e300; }));
-  EXPECT_NE(error_of([&] { huge.validate(); }).find("'cost.map': holds a value of magnitude"), std::string::npos);
+  EXPECT_NE(error_of([&] { huge.validate(); }).find("'cost.map': holds a value of magnitude"),
+            std::string::npos);
 }
 
 }  // namespace

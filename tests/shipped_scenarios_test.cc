@@ -53,7 +53,8 @@ bool is_arm_file(const fs::path& file) {
 std::vector<fs::path> all_json_files() {
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(CARRT_SCENARIO_DIR))
-    if (entry.is_regular_file() && entry.path().extension() == ".json") files.push_back(entry.path());
+    if (entry.is_regular_file() && entry.path().extension() == ".json")
+      files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   return files;
 }
@@ -150,7 +151,8 @@ TEST_P(ShippedScenario, solves_validly_and_reproducibly) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPlanners, ShippedScenario,
-                         testing::ValuesIn(all_cases({"rrt", "rrtstar", "carrt-w", "carrt-m", "scerrt", "tcerrt"})),
+                         testing::ValuesIn(all_cases({"rrt", "rrtstar", "carrt-w", "carrt-m",
+                                                      "scerrt", "tcerrt"})),
                          case_name);
 
 // Two threads evaluate the CE samples in parallel; the result must still be a
@@ -164,15 +166,15 @@ TEST_P(ShippedScenarioTwoThreads, solves_validly_and_reproducibly) {
   expect_same_result(first, second);
 }
 
-INSTANTIATE_TEST_SUITE_P(CarrtW, ShippedScenarioTwoThreads, testing::ValuesIn(all_cases({"carrt-w"})),
-                         case_name);
+INSTANTIATE_TEST_SUITE_P(CarrtW, ShippedScenarioTwoThreads,
+                         testing::ValuesIn(all_cases({"carrt-w"})), case_name);
 
 // Guards against a silently empty parameter list (a wrong CARRT_SCENARIO_DIR).
 TEST(ShippedScenarios, directory_holds_scenarios) {
   EXPECT_FALSE(shipped_scenario_files().empty()) << "no *.json in " << CARRT_SCENARIO_DIR;
 }
 
-// ---- Arm scenarios (P3): every shipped p3-*.json with rrt, rrtstar, carrt-w and the CE baselines ----
+// ---- Arm scenarios (P3): every shipped p3-*.json with rrt, rrtstar, carrt-w, CE baselines ----
 // Valid (limits, collisions at the checking resolution), the exact cost of the path
 // (check_path) and close to a recomputation with ten times finer energy steps,
 // reproducible. tests/check_result.cmake holds CLI results against the independent
@@ -185,7 +187,8 @@ std::vector<ShippedCase> arm_cases() {
   std::vector<ShippedCase> cases;
   for (const auto& f : all_json_files())
     if (f.filename().string().rfind("p3-", 0) == 0 && is_arm_file(f))
-      for (const char* planner : {"rrt", "rrtstar", "carrt-w", "scerrt", "tcerrt"}) cases.push_back({f, planner});
+      for (const char* planner : {"rrt", "rrtstar", "carrt-w", "scerrt", "tcerrt"})
+        cases.push_back({f, planner});
   return cases;
 }
 
@@ -211,18 +214,21 @@ TEST_P(ShippedArmScenario, solves_validly_and_reproducibly) {
   for (const auto& q : r.path) ASSERT_EQ(q.size(), s.dim());
   const PathCheck check = check_path(s, r.path);
   ASSERT_TRUE(check.valid) << check.problem;
-  EXPECT_LE(rel_diff(r.cost, check.cost), 1e-9) << "reported " << r.cost << ", check_path " << check.cost;
+  EXPECT_LE(rel_diff(r.cost, check.cost), 1e-9)
+      << "reported " << r.cost << ", check_path " << check.cost;
   ArmScenario fine = s;
   fine.energy.step = s.energy.step / 10;
   const PathCheck fine_check = check_path(fine, r.path);
   ASSERT_TRUE(fine_check.valid);
-  EXPECT_LE(rel_diff(r.cost, fine_check.cost), 0.01) << "reported " << r.cost << ", fine steps " << fine_check.cost;
+  EXPECT_LE(rel_diff(r.cost, fine_check.cost), 0.01)
+      << "reported " << r.cost << ", fine steps " << fine_check.cost;
   ASSERT_FALSE(r.trace.empty());
   EXPECT_EQ(r.trace.back().cost, r.cost);
   expect_same_result(r, plan_arm(s, GetParam().planner));
 }
 
-INSTANTIATE_TEST_SUITE_P(ArmPlanners, ShippedArmScenario, testing::ValuesIn(arm_cases()), case_name);
+INSTANTIATE_TEST_SUITE_P(ArmPlanners, ShippedArmScenario, testing::ValuesIn(arm_cases()),
+                         case_name);
 
 TEST(ShippedScenarios, directory_holds_every_arm_scenario) {
   EXPECT_EQ(arm_cases().size(), 6u * 5u) << "expected toy, s1 and s2, each with 1 and 2 arms";

@@ -110,7 +110,8 @@ kernels::Grid2 grid_from(std::size_t rows, std::size_t cols, double lo, double h
   g.values.resize(rows * cols);
   for (std::size_t i = 0; i < rows; ++i)
     for (std::size_t j = 0; j < cols; ++j)
-      g.values[i * cols + j] = f(lo + static_cast<double>(j) * g.hx(), lo + static_cast<double>(i) * g.hy());
+      g.values[i * cols + j] =
+          f(lo + static_cast<double>(j) * g.hx(), lo + static_cast<double>(i) * g.hy());
   return g;
 }
 
@@ -136,10 +137,14 @@ inline PlaneScenario plane_scenario(kernels::Grid2 map, std::array<double, 2> st
 
 /// Bilinear interpolation written out independently of Grid2::sample.
 inline double ref_sample(const kernels::Grid2& g, double x, double y) {
-  const double u = std::fmin(std::fmax((x - g.xmin) / (g.xmax - g.xmin), 0.0), 1.0) * static_cast<double>(g.cols - 1);
-  const double v = std::fmin(std::fmax((y - g.ymin) / (g.ymax - g.ymin), 0.0), 1.0) * static_cast<double>(g.rows - 1);
-  const auto j0 = static_cast<std::size_t>(std::fmin(std::floor(u), static_cast<double>(g.cols - 2)));
-  const auto i0 = static_cast<std::size_t>(std::fmin(std::floor(v), static_cast<double>(g.rows - 2)));
+  const double u = std::fmin(std::fmax((x - g.xmin) / (g.xmax - g.xmin), 0.0), 1.0) *
+                   static_cast<double>(g.cols - 1);
+  const double v = std::fmin(std::fmax((y - g.ymin) / (g.ymax - g.ymin), 0.0), 1.0) *
+                   static_cast<double>(g.rows - 1);
+  const auto j0 =
+      static_cast<std::size_t>(std::fmin(std::floor(u), static_cast<double>(g.cols - 2)));
+  const auto i0 =
+      static_cast<std::size_t>(std::fmin(std::floor(v), static_cast<double>(g.rows - 2)));
   const double a = u - static_cast<double>(j0), b = v - static_cast<double>(i0);
   return (1 - a) * (1 - b) * g.at(i0, j0) + a * (1 - b) * g.at(i0, j0 + 1) +
          (1 - a) * b * g.at(i0 + 1, j0) + a * b * g.at(i0 + 1, j0 + 1);
@@ -166,8 +171,9 @@ inline double ref_path_cost(const PlaneScenario& s, const std::vector<std::vecto
         const double dh = ref_sample(*s.map, x0 + tb * (x1 - x0), y0 + tb * (y1 - y0)) -
                           ref_sample(*s.map, x0 + ta * (x1 - x0), y0 + ta * (y1 - y0));
         const double g = 9.81;
-        const double de = w.mass * g * dh + w.mu * w.mass * g * ds +
-                          0.5 * w.rho * w.area * w.cd * w.speed * w.speed * std::sqrt(ds * ds + dh * dh);
+        const double de =
+            w.mass * g * dh + w.mu * w.mass * g * ds +
+            0.5 * w.rho * w.area * w.cd * w.speed * w.speed * std::sqrt(ds * ds + dh * dh);
         total += std::fmax(0.0, de) + s.epsilon * ds;
       }
     }

@@ -78,9 +78,7 @@ int run_checked(const CliOptions& o, const MpiOptions& m) {
 
 #ifndef CARRT_HAVE_MPI
 
-bool mpi_built() {
-  return false;
-}
+bool mpi_built() { return false; }
 
 int run_bench_cli(const CliOptions& o, const MpiOptions& m, const std::vector<Backend>& backends) {
   run_checked(o, m);
@@ -94,9 +92,7 @@ int run_bench_cli(const CliOptions& o, const MpiOptions& m, const std::vector<Ba
 
 #else  // CARRT_HAVE_MPI
 
-bool mpi_built() {
-  return true;
-}
+bool mpi_built() { return true; }
 
 namespace {
 

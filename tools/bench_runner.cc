@@ -38,12 +38,8 @@ namespace {
   throw InputError("suite field '" + field + "': " + what);
 }
 
-json num_or_null(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
-}
-double num_from(const json& j) {
-  return j.is_null() ? kInf : j.get<double>();
-}
+json num_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+double num_from(const json& j) { return j.is_null() ? kInf : j.get<double>(); }
 
 std::uint64_t get_uint(const json& j, const std::string& field) {
   if (!j.is_number_integer() ||
@@ -312,9 +308,7 @@ PlannerSettings planner_settings(const Suite& suite, const std::string& planner)
   return s;
 }
 
-std::string JobKey::str() const {
-  return scenario + "/" + planner + "/" + std::to_string(seed);
-}
+std::string JobKey::str() const { return scenario + "/" + planner + "/" + std::to_string(seed); }
 
 std::vector<JobKey> suite_jobs(const Suite& suite, const std::vector<std::string>& names) {
   std::vector<JobKey> keys;
@@ -398,7 +392,8 @@ double path_length(const std::vector<std::vector<double>>& path) {
   double len = 0;
   for (std::size_t i = 1; i < path.size(); ++i) {
     double sq = 0;
-    for (std::size_t k = 0; k < path[i].size(); ++k) sq += (path[i][k] - path[i - 1][k]) * (path[i][k] - path[i - 1][k]);
+    for (std::size_t k = 0; k < path[i].size(); ++k)
+      sq += (path[i][k] - path[i - 1][k]) * (path[i][k] - path[i - 1][k]);
     len += std::sqrt(sq);
   }
   return len;
@@ -440,9 +435,7 @@ JobOutput run_carrt_job(const PreparedScenario& s, const Suite& suite, const Job
   return o;
 }
 
-JobFn carrt_job_fn() {
-  return &run_carrt_job;
-}
+JobFn carrt_job_fn() { return &run_carrt_job; }
 
 // ---- journal -------------------------------------------------------------------
 
@@ -524,9 +517,7 @@ Journal::~Journal() {
   if (impl_ && impl_->fd >= 0) ::close(impl_->fd);
 }
 
-void Journal::append(const JobOutput& job) {
-  impl_->write_line(job.to_json().dump() + "\n");
-}
+void Journal::append(const JobOutput& job) { impl_->write_line(job.to_json().dump() + "\n"); }
 
 // ---- statistics ----------------------------------------------------------------
 
@@ -925,10 +916,11 @@ std::map<std::string, double> resolve_c_ref(const Suite& suite,
                cache[s.name].value("source", "") == "reference") {
       s.c_ref = num_from(cache[s.name]["c_ref"]);
     } else if (!std::holds_alternative<PlaneScenario>(s.scenario)) {
-      std::fprintf(stderr,
-                   "carrt bench: c_ref of %s: unknown (the reference solver is 2-D; give one in the "
-                   "suite as {\"file\": ..., \"c_ref\": ...}), so its gaps are left empty\n",
-                   s.name.c_str());
+      std::fprintf(
+          stderr,
+          "carrt bench: c_ref of %s: unknown (the reference solver is 2-D; give one in the "
+          "suite as {\"file\": ..., \"c_ref\": ...}), so its gaps are left empty\n",
+          s.name.c_str());
       s.c_ref = kInf;
     } else {
       std::fprintf(stderr,
@@ -1077,20 +1069,21 @@ RunReport run_suite(const Suite& suite, const RunOptions& options,
           });
     std::atomic<std::size_t> claimed{0};
     tbb::task_arena arena(static_cast<int>(workers));
-    if (!options.loop) arena.execute([&] {
-      tbb::parallel_for(
-          tbb::blocked_range<std::size_t>(0, todo.size(), 1),
-          [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t i = r.begin(); i != r.end(); ++i) {
-              if (claimed.fetch_add(1) >= n_run) return;
-              const JobKey& key = todo[i];
-              const JobOutput out = prepared.run(suite, key);
-              journal.append(out);
-              progress.tick(key);
-            }
-          },
-          tbb::simple_partitioner());
-    });
+    if (!options.loop)
+      arena.execute([&] {
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, todo.size(), 1),
+            [&](const tbb::blocked_range<std::size_t>& r) {
+              for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                if (claimed.fetch_add(1) >= n_run) return;
+                const JobKey& key = todo[i];
+                const JobOutput out = prepared.run(suite, key);
+                journal.append(out);
+                progress.tick(key);
+              }
+            },
+            tbb::simple_partitioner());
+      });
     if (!options.loop) report.ran = std::min<std::size_t>(claimed.load(), n_run);
   }
   const JournalContents c = read_journal(journal_file);
@@ -1246,8 +1239,9 @@ int report_end(const RunReport& r, const std::filesystem::path& out_dir, const s
                  r.ran, r.skipped + r.ran, r.total);
     return 3;
   }
-  std::printf("carrt bench: %zu jobs (%zu run now, %zu from the journal)%s in %.1f s; results in %s\n",
-              r.total, r.ran, r.skipped, where.c_str(), r.wall_s, out_dir.c_str());
+  std::printf(
+      "carrt bench: %zu jobs (%zu run now, %zu from the journal)%s in %.1f s; results in %s\n",
+      r.total, r.ran, r.skipped, where.c_str(), r.wall_s, out_dir.c_str());
   return 0;
 }
 

@@ -73,7 +73,8 @@ int run_reference(const ReferenceOptions& o) {
   j["solver"] = "reference";
   j["solved"] = solved;
   j["cost"] = solved ? nlohmann::json(r.cost) : nlohmann::json(nullptr);
-  j["lattice_cost"] = std::isfinite(r.lattice_cost) ? nlohmann::json(r.lattice_cost) : nlohmann::json(nullptr);
+  j["lattice_cost"] =
+      std::isfinite(r.lattice_cost) ? nlohmann::json(r.lattice_cost) : nlohmann::json(nullptr);
   j["lattice_nodes"] = r.lattice_nodes;
   j["neighbourhood"] = o.settings.neighbourhood;
   j["spacing"] = o.settings.spacing;
@@ -87,10 +88,11 @@ int run_reference(const ReferenceOptions& o) {
     out << j.dump(1) << '\n';
   }
   if (solved) {
-    std::printf("%s: c_ref %.6f (lattice %.6f, %zu nodes, %.2f s)\n", scenario.name.c_str(), r.cost, r.lattice_cost,
-                r.lattice_nodes, r.time_s);
+    std::printf("%s: c_ref %.6f (lattice %.6f, %zu nodes, %.2f s)\n", scenario.name.c_str(), r.cost,
+                r.lattice_cost, r.lattice_nodes, r.time_s);
   } else {
-    std::printf("%s: the goal is unreachable on the lattice (%.2f s)\n", scenario.name.c_str(), r.time_s);
+    std::printf("%s: the goal is unreachable on the lattice (%.2f s)\n", scenario.name.c_str(),
+                r.time_s);
   }
   return 0;
 }
@@ -110,21 +112,27 @@ struct RenderOptions {
 // The best cost known at each of a few deadlines, read off the anytime trace.
 void print_table(const carrt::PlanResult& r, double budget) {
   std::printf("%10s %12s %12s\n", "time [s]", "iterations", "best cost");
-  const double marks[] = {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100, 200, 500, 1000};
+  const double marks[] = {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1,   2,
+                          5,    10,   20,   50,  100, 200, 500, 1000};
   for (double t : marks) {
     if (t > budget * 1.0000001) break;
     const carrt::TraceEntry* last = nullptr;
     for (const auto& e : r.trace)
       if (e.t <= t) last = &e;
-    if (last) std::printf("%10.3g %12llu %12.6g\n", t, static_cast<unsigned long long>(last->iterations), last->cost);
-    else std::printf("%10.3g %12s %12s\n", t, "-", "no solution");
+    if (last)
+      std::printf("%10.3g %12llu %12.6g\n", t, static_cast<unsigned long long>(last->iterations),
+                  last->cost);
+    else
+      std::printf("%10.3g %12s %12s\n", t, "-", "no solution");
   }
-  std::printf("%10.3g %12llu %12s\n", r.stats.time_s, static_cast<unsigned long long>(r.stats.iterations),
+  std::printf("%10.3g %12llu %12s\n", r.stats.time_s,
+              static_cast<unsigned long long>(r.stats.iterations),
               r.solved ? std::to_string(r.cost).c_str() : "no solution");
 }
 
 int run_plan(const PlanOptions& o) {
-  if (!(o.time > 0) || !std::isfinite(o.time)) throw carrt::InputError("--time: must be > 0 seconds");
+  if (!(o.time > 0) || !std::isfinite(o.time))
+    throw carrt::InputError("--time: must be > 0 seconds");
   // The task runtime's one-time start belongs to the process, not to the solve:
   // started before the scenario is read, it stays out of the budget, as in an
   // application that plans repeatedly (docs/parallel.md).
@@ -176,13 +184,17 @@ int run_gen(const GenOptions& o) {
   if (o.name.empty()) throw carrt::InputError("--name: required");
   if (o.type != "integral" && o.type != "mechanical_work")
     throw carrt::InputError("--type: expected integral or mechanical_work");
-  // Start and goal are drawn 1 from the border and at least half-size apart: below 2 that may never happen.
+  // Start and goal are drawn 1 from the border and at least half-size apart: below 2 that may never
+  // happen.
   if (!(o.half_size >= 2)) throw carrt::InputError("--half-size: must be >= 2");
   if (!(o.length_scale > 0)) throw carrt::InputError("--length-scale: must be > 0");
-  if (!(o.resolution > 0) || o.resolution > o.half_size) throw carrt::InputError("--resolution: must be in (0, half-size]");
+  if (!(o.resolution > 0) || o.resolution > o.half_size)
+    throw carrt::InputError("--resolution: must be in (0, half-size]");
   if (!(2 * o.half_size / o.resolution + 1 <= 5001))
-    throw carrt::InputError("--resolution: too fine for --half-size (more than 5001 grid points along an axis)");
-  if (o.obstacles < 0 || o.obstacles > 100) throw carrt::InputError("--obstacles: must be in [0, 100]");
+    throw carrt::InputError(
+        "--resolution: too fine for --half-size (more than 5001 grid points along an axis)");
+  if (o.obstacles < 0 || o.obstacles > 100)
+    throw carrt::InputError("--obstacles: must be in [0, 100]");
   const double L = o.half_size;
   const double b[2][2] = {{-L, L}, {-L, L}};
   const bool work = o.type == "mechanical_work";
@@ -205,7 +217,8 @@ int run_gen(const GenOptions& o) {
       return std::abs(px - cx) > w / 2 + 1.5 || std::abs(py - cy) > h / 2 + 1.5;
     };
     if (!clear(sx, sy) || !clear(gx, gy)) continue;
-    obstacles.push_back({{"type", "box"}, {"min", {cx - w / 2, cy - h / 2}}, {"max", {cx + w / 2, cy + h / 2}}});
+    obstacles.push_back(
+        {{"type", "box"}, {"min", {cx - w / 2, cy - h / 2}}, {"max", {cx + w / 2, cy + h / 2}}});
     ++placed;
   }
   std::filesystem::create_directories(o.out_dir);
@@ -220,12 +233,21 @@ int run_gen(const GenOptions& o) {
   j["robot"] = {{"type", "unicycle"}, {"speed", 2.0}, {"dt", 0.01}};
   nlohmann::json map = {{"file", csv}, {"bounds", {{-L, L}, {-L, L}}}};
   if (work) {
-    j["cost"] = {{"type", "mechanical_work"}, {"epsilon", 0.01}, {"mass", 9.0}, {"mu", 0.001},
-                 {"rho", 1.22}, {"area", 0.087}, {"cd", 0.05}, {"speed", 2.0}, {"map", map}};
+    j["cost"] = {{"type", "mechanical_work"},
+                 {"epsilon", 0.01},
+                 {"mass", 9.0},
+                 {"mu", 0.001},
+                 {"rho", 1.22},
+                 {"area", 0.087},
+                 {"cd", 0.05},
+                 {"speed", 2.0},
+                 {"map", map}};
   } else {
     j["cost"] = {{"type", "integral"}, {"epsilon", 0.01}, {"map", map}};
   }
-  j["generator"] = {{"tool", "carrt gen"}, {"seed", o.seed}, {"length_scale", o.length_scale},
+  j["generator"] = {{"tool", "carrt gen"},
+                    {"seed", o.seed},
+                    {"length_scale", o.length_scale},
                     {"resolution", o.resolution}};
   const auto json_path = std::filesystem::path(o.out_dir) / (o.name + ".json");
   std::ofstream out(json_path);
@@ -248,7 +270,8 @@ std::filesystem::path find_render_script(const char* argv0) {
 #endif
   fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (ec) exe = fs::absolute(argv0, ec);
-  const fs::path installed = (exe.parent_path() / ".." / "share" / "carrt" / "render.py").lexically_normal();
+  const fs::path installed =
+      (exe.parent_path() / ".." / "share" / "carrt" / "render.py").lexically_normal();
   if (fs::is_regular_file(installed, ec)) return installed;
   return {};
 }
@@ -258,11 +281,13 @@ std::filesystem::path find_render_script(const char* argv0) {
 int run_render(const RenderOptions& o, const char* argv0) {
   const std::filesystem::path script = find_render_script(argv0);
   if (script.empty()) {
-    std::fprintf(stderr, "carrt: error: cannot find render.py (neither %s nor <exe dir>/../share/carrt/render.py)\n",
+    std::fprintf(
+        stderr,
+        "carrt: error: cannot find render.py (neither %s nor <exe dir>/../share/carrt/render.py)\n",
 #ifdef CARRT_RENDER_SCRIPT
-                 CARRT_RENDER_SCRIPT
+        CARRT_RENDER_SCRIPT
 #else
-                 "the source tree"
+        "the source tree"
 #endif
     );
     return 1;
@@ -288,13 +313,14 @@ int run_render(const RenderOptions& o, const char* argv0) {
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) {
-      std::fprintf(stderr, "carrt: error: waiting for %s: %s\n", python.c_str(), std::strerror(errno));
+      std::fprintf(stderr, "carrt: error: waiting for %s: %s\n", python.c_str(),
+                   std::strerror(errno));
       return 1;
     }
   }
   if (WIFEXITED(status)) return WEXITSTATUS(status);
-  std::fprintf(stderr, "carrt: error: %s %s was killed by signal %d\n", python.c_str(), script.c_str(),
-               WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  std::fprintf(stderr, "carrt: error: %s %s was killed by signal %d\n", python.c_str(),
+               script.c_str(), WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   return 1;
 }
 
@@ -308,91 +334,138 @@ int main(int argc, char** argv) {
   PlanOptions po;
   auto* plan = app.add_subcommand("plan", "Plan on a scenario file and write the result JSON");
   plan->add_option("scenario", po.scenario, "Scenario JSON file")->required();
-  plan->add_option("--planner", po.planner, "rrt, rrtstar, carrt-w, carrt-m, scerrt or tcerrt")->capture_default_str();
+  plan->add_option("--planner", po.planner, "rrt, rrtstar, carrt-w, carrt-m, scerrt or tcerrt")
+      ->capture_default_str();
   plan->add_option("--time", po.time, "Wall-clock budget in seconds (> 0)")->capture_default_str();
   plan->add_option("--iterations", po.iterations, "Iteration limit (0: none)");
   plan->add_option("--seed", po.seed, "Random seed")->capture_default_str();
-  plan->add_option("--threads", po.threads, "Worker threads growing the trees (0: all cores; with --iterations the result does not depend on it)");
+  plan->add_option("--threads", po.threads,
+                   "Worker threads growing the trees (0: all cores; with --iterations the result "
+                   "does not depend on it)");
   plan->add_option("--max-vertices", po.settings.max_vertices,
                    "Cap on |V_e| (0: none); at the cap iterations only rewire existing vertices");
   plan->add_option("--out", po.out, "Write the result JSON here");
   plan->add_flag("--quiet", po.quiet, "Print nothing on success");
-  plan->add_option("--trace", po.trace_file,
-                   "Write the phases as a Chrome trace-event JSON file (chrome://tracing, ui.perfetto.dev); "
-                   "bounded: the first 200 iterations, then at doubling strides");
-  plan->add_option("--profile-every", po.profile_every,
-                   "Add a cumulative profile snapshot every N iterations to the result (\"profile_samples\")");
-  plan->add_flag("--profile", po.profile, "Time the phases: per-phase time, calls and items under \"profile\" in the result");
-  plan->add_option("--dump-tree", po.dump_tree, "Write both trees (T and T_e) as JSON here, for `carrt render --tree`");
+  plan->add_option(
+      "--trace", po.trace_file,
+      "Write the phases as a Chrome trace-event JSON file (chrome://tracing, ui.perfetto.dev); "
+      "bounded: the first 200 iterations, then at doubling strides");
+  plan->add_option(
+      "--profile-every", po.profile_every,
+      "Add a cumulative profile snapshot every N iterations to the result (\"profile_samples\")");
+  plan->add_flag(
+      "--profile", po.profile,
+      "Time the phases: per-phase time, calls and items under \"profile\" in the result");
+  plan->add_option("--dump-tree", po.dump_tree,
+                   "Write both trees (T and T_e) as JSON here, for `carrt render --tree`");
   plan->add_option("--range", po.settings.range, "Steering range rho")->capture_default_str();
-  plan->add_option("--rewire-factor", po.settings.rewire_factor, "gamma / gamma* of Theorem 3")->capture_default_str();
-  plan->add_option("--goal-bias", po.settings.goal_bias, "Probability of sampling the goal")->capture_default_str();
-  plan->add_option("--ce-threshold", po.settings.ce_threshold, "eta: long-extension distance")->capture_default_str();
-  plan->add_option("--ce-primitives", po.settings.ce_primitives, "m: primitives per CE path")->capture_default_str();
-  plan->add_option("--ce-samples", po.settings.ce_samples, "N_t: CE samples per iteration")->capture_default_str();
-  plan->add_option("--ce-iterations", po.settings.ce_iterations, "N_iter: CE iterations")->capture_default_str();
-  plan->add_option("--ce-elite", po.settings.ce_elite, "eta_b: elite fraction by cost")->capture_default_str();
-  plan->add_option("--ce-elite-near", po.settings.ce_elite_near, "eta_a: fraction kept by terminal distance")->capture_default_str();
-  plan->add_option("--checkpoints", po.settings.checkpoints_s,
-                   "Record best cost, iterations and tree sizes at these times, seconds (e.g. 0.1,1,10)")
+  plan->add_option("--rewire-factor", po.settings.rewire_factor, "gamma / gamma* of Theorem 3")
+      ->capture_default_str();
+  plan->add_option("--goal-bias", po.settings.goal_bias, "Probability of sampling the goal")
+      ->capture_default_str();
+  plan->add_option("--ce-threshold", po.settings.ce_threshold, "eta: long-extension distance")
+      ->capture_default_str();
+  plan->add_option("--ce-primitives", po.settings.ce_primitives, "m: primitives per CE path")
+      ->capture_default_str();
+  plan->add_option("--ce-samples", po.settings.ce_samples, "N_t: CE samples per iteration")
+      ->capture_default_str();
+  plan->add_option("--ce-iterations", po.settings.ce_iterations, "N_iter: CE iterations")
+      ->capture_default_str();
+  plan->add_option("--ce-elite", po.settings.ce_elite, "eta_b: elite fraction by cost")
+      ->capture_default_str();
+  plan->add_option("--ce-elite-near", po.settings.ce_elite_near,
+                   "eta_a: fraction kept by terminal distance")
+      ->capture_default_str();
+  plan->add_option(
+          "--checkpoints", po.settings.checkpoints_s,
+          "Record best cost, iterations and tree sizes at these times, seconds (e.g. 0.1,1,10)")
       ->delimiter(',');
   plan->add_option("--ce-sampling-share", po.settings.ce_sampling_share,
-                   "scerrt/tcerrt: share of samples from the CE density (p_ce)")->capture_default_str();
+                   "scerrt/tcerrt: share of samples from the CE density (p_ce)")
+      ->capture_default_str();
   plan->add_option("--ce-sampling-elite", po.settings.ce_sampling_elite,
-                   "scerrt/tcerrt: elite share of the archived goal paths")->capture_default_str();
+                   "scerrt/tcerrt: elite share of the archived goal paths")
+      ->capture_default_str();
   plan->add_option("--ce-sampling-smoothing", po.settings.ce_sampling_smoothing,
-                   "scerrt/tcerrt: smoothing alpha of the refitted density")->capture_default_str();
+                   "scerrt/tcerrt: smoothing alpha of the refitted density")
+      ->capture_default_str();
   plan->add_option("--ce-sampling-min-sigma", po.settings.ce_sampling_min_sigma,
-                   "scerrt/tcerrt: floor on the density's std. dev.")->capture_default_str();
+                   "scerrt/tcerrt: floor on the density's std. dev.")
+      ->capture_default_str();
   plan->add_option("--ce-sampling-archive", po.settings.ce_sampling_archive,
-                   "scerrt/tcerrt: distinct goal paths kept")->capture_default_str();
+                   "scerrt/tcerrt: distinct goal paths kept")
+      ->capture_default_str();
   plan->add_option("--scerrt-components", po.settings.scerrt_components,
-                   "scerrt: mixture components")->capture_default_str();
+                   "scerrt: mixture components")
+      ->capture_default_str();
   plan->add_option("--tcerrt-waypoints", po.settings.tcerrt_waypoints,
-                   "tcerrt: waypoints per sampled trajectory")->capture_default_str();
+                   "tcerrt: waypoints per sampled trajectory")
+      ->capture_default_str();
 
   GenOptions go;
   ReferenceOptions refo;
-  auto* reference = app.add_subcommand("reference",
-                                       "Near-optimal reference cost c_ref of a scenario: Dijkstra on a lattice with "
-                                       "exact edge costs, then local refinement of the path");
+  auto* reference = app.add_subcommand(
+      "reference",
+      "Near-optimal reference cost c_ref of a scenario: Dijkstra on a lattice with "
+      "exact edge costs, then local refinement of the path");
   reference->add_option("scenario", refo.scenario, "Scenario JSON file")->required();
   reference->add_option("--out", refo.out, "Write the reference result (path, cost) as JSON here");
-  reference->add_option("--spacing", refo.settings.spacing, "Lattice spacing (0: the map's grid spacing)")->capture_default_str();
-  reference->add_option("--neighbourhood", refo.settings.neighbourhood, "Lattice moves: 8, 16 or 32")->capture_default_str();
-  reference->add_option("--refine-rounds", refo.settings.refine_rounds, "Refinement rounds (0: lattice path only)")->capture_default_str();
-  reference->add_option("--threads", refo.settings.threads, "Worker threads (0: all cores; the result does not depend on it)");
+  reference
+      ->add_option("--spacing", refo.settings.spacing,
+                   "Lattice spacing (0: the map's grid spacing)")
+      ->capture_default_str();
+  reference
+      ->add_option("--neighbourhood", refo.settings.neighbourhood, "Lattice moves: 8, 16 or 32")
+      ->capture_default_str();
+  reference
+      ->add_option("--refine-rounds", refo.settings.refine_rounds,
+                   "Refinement rounds (0: lattice path only)")
+      ->capture_default_str();
+  reference->add_option("--threads", refo.settings.threads,
+                        "Worker threads (0: all cores; the result does not depend on it)");
 
-  auto* gen = app.add_subcommand("gen", "Write a Gaussian-process scenario (grid CSV + JSON) from a seed");
-  gen->add_option("--seed", go.seed, "Random seed of the map, start, goal and obstacles")->capture_default_str();
+  auto* gen =
+      app.add_subcommand("gen", "Write a Gaussian-process scenario (grid CSV + JSON) from a seed");
+  gen->add_option("--seed", go.seed, "Random seed of the map, start, goal and obstacles")
+      ->capture_default_str();
   gen->add_option("--name", go.name, "Scenario name (file stem)")->required();
   gen->add_option("--out-dir", go.out_dir, "Output directory")->capture_default_str();
-  gen->add_option("--type", go.type, "integral (P1 costmap) or mechanical_work (P2 terrain)")->capture_default_str();
+  gen->add_option("--type", go.type, "integral (P1 costmap) or mechanical_work (P2 terrain)")
+      ->capture_default_str();
   gen->add_option("--obstacles", go.obstacles, "Number of random boxes")->capture_default_str();
-  gen->add_option("--length-scale", go.length_scale, "GP squared-exponential length scale")->capture_default_str();
+  gen->add_option("--length-scale", go.length_scale, "GP squared-exponential length scale")
+      ->capture_default_str();
   gen->add_option("--resolution", go.resolution, "Grid spacing")->capture_default_str();
   gen->add_option("--half-size", go.half_size, "The plane is [-h, h]^2")->capture_default_str();
-  gen->add_option("--height", go.height, "Terrain: heights span [0, height]")->capture_default_str();
+  gen->add_option("--height", go.height, "Terrain: heights span [0, height]")
+      ->capture_default_str();
 
   RenderOptions ro;
-  auto* render = app.add_subcommand("render", "Draw a plan (map, obstacles, path, trees) as PNG or SVG with tools/render.py");
+  auto* render = app.add_subcommand(
+      "render", "Draw a plan (map, obstacles, path, trees) as PNG or SVG with tools/render.py");
   render->add_option("scenario", ro.scenario, "Scenario JSON file")->required();
   render->add_option("result", ro.result, "Result JSON of `carrt plan --out`")->required();
   render->add_option("--out", ro.out, "Picture to write (.png or .svg)")->required();
-  auto* tree_opt = render->add_option("--tree", ro.tree, "Trees JSON of `carrt plan --dump-tree` (same run)");
-  auto* title_opt = render->add_option("--title", ro.title, "Heading line (default: scenario and planner)");
+  auto* tree_opt =
+      render->add_option("--tree", ro.tree, "Trees JSON of `carrt plan --dump-tree` (same run)");
+  auto* title_opt =
+      render->add_option("--title", ro.title, "Heading line (default: scenario and planner)");
   render->add_option("--width", ro.width, "PNG width in pixels (default 900)");
-  render->add_option("--height", ro.height, "PNG height in pixels (default: from the map's aspect ratio)");
-  render->footer("Runs python3 (or $CARRT_PYTHON) with matplotlib. Exit code 2: bad or mismatched input.");
+  render->add_option("--height", ro.height,
+                     "PNG height in pixels (default: from the map's aspect ratio)");
+  render->footer(
+      "Runs python3 (or $CARRT_PYTHON) with matplotlib. Exit code 2: bad or mismatched input.");
 
   carrt::bench::CliOptions bo;
-  auto* bench = app.add_subcommand("bench",
-                                   "Benchmark suite: scenarios x planners x seeds, one solve per job with checkpoints at "
-                                   "every deadline; rows, summary and OMPL logs in --out (docs/benchmarks.md)");
+  auto* bench = app.add_subcommand(
+      "bench",
+      "Benchmark suite: scenarios x planners x seeds, one solve per job with checkpoints at "
+      "every deadline; rows, summary and OMPL logs in --out (docs/benchmarks.md)");
   carrt::bench::add_cli_options(*bench, bo);
   carrt::bench::MpiOptions bmo;
   carrt::bench::add_mpi_cli_options(*bench, bmo);
-  bench->footer("Exit codes: 0 done, 2 bad input, 3 stopped early (--stop-after; continue with --resume).");
+  bench->footer(
+      "Exit codes: 0 done, 2 bad input, 3 stopped early (--stop-after; continue with --resume).");
 
   try {
     app.parse(argc, argv);

@@ -4,7 +4,8 @@
 # portable build (build-portable/, no -march=native).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-"$root/tools/install-deps.sh"
+# clang-format: the suite's clang_format_check holds the sources to .clang-format.
+"$root/tools/install-deps.sh" clang-format
 for variant in native portable; do
   if [ "$variant" = native ]; then
     "$root/tools/build.sh"

@@ -28,7 +28,10 @@ WorkerThreads::WorkerThreads(unsigned threads) {
   // initialize() starts the runtime; a parallel loop of one task per slot makes
   // it start the worker threads too (otherwise that waits for the first plan).
   const int n = impl_->arena.max_concurrency();
-  impl_->arena.execute([n] { tbb::parallel_for(0, n, [](int) {}, tbb::simple_partitioner()); });
+  impl_->arena.execute([n] {
+    tbb::parallel_for(
+        0, n, [](int) {}, tbb::simple_partitioner());
+  });
 }
 WorkerThreads::~WorkerThreads() = default;
 
@@ -100,9 +103,11 @@ nlohmann::json tree_to_json(const TreeDump& t) {
   auto parents = nlohmann::json::array();
   const auto d = static_cast<std::size_t>(t.dim);
   for (std::size_t v = 0; v < t.parent.size(); ++v) {
-    verts.push_back(std::vector<double>(t.positions.begin() + static_cast<std::ptrdiff_t>(v * d),
-                                        t.positions.begin() + static_cast<std::ptrdiff_t>((v + 1) * d)));
-    parents.push_back(t.parent[v] == TreeDump::kNoParent ? -1 : static_cast<long long>(t.parent[v]));
+    verts.push_back(
+        std::vector<double>(t.positions.begin() + static_cast<std::ptrdiff_t>(v * d),
+                            t.positions.begin() + static_cast<std::ptrdiff_t>((v + 1) * d)));
+    parents.push_back(t.parent[v] == TreeDump::kNoParent ? -1
+                                                         : static_cast<long long>(t.parent[v]));
   }
   j["vertices"] = verts;
   j["parent"] = parents;
@@ -124,15 +129,21 @@ nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_n
   j["cost"] = r.solved ? nlohmann::json(r.cost) : nlohmann::json(nullptr);
   j["path"] = r.path;
   auto trace = nlohmann::json::array();
-  for (const auto& t : r.trace) trace.push_back({{"t", t.t}, {"iterations", t.iterations}, {"cost", t.cost}});
+  for (const auto& t : r.trace)
+    trace.push_back({{"t", t.t}, {"iterations", t.iterations}, {"cost", t.cost}});
   j["trace"] = trace;
   if (!r.checkpoints.empty()) {
     auto cps = nlohmann::json::array();
     for (const auto& c : r.checkpoints)
-      cps.push_back({{"at", c.at}, {"t", c.t}, {"solved", c.solved},
+      cps.push_back({{"at", c.at},
+                     {"t", c.t},
+                     {"solved", c.solved},
                      {"cost", c.solved ? nlohmann::json(c.cost) : nlohmann::json(nullptr)},
-                     {"iterations", c.iterations}, {"vertices_T", c.vertices_t}, {"vertices_Te", c.vertices_te},
-                     {"ce_extensions", c.ce_extensions}, {"long_extensions", c.long_extensions}});
+                     {"iterations", c.iterations},
+                     {"vertices_T", c.vertices_t},
+                     {"vertices_Te", c.vertices_te},
+                     {"ce_extensions", c.ce_extensions},
+                     {"long_extensions", c.long_extensions}});
     j["checkpoints"] = cps;
   }
   if (r.profile.enabled) j["profile"] = profile_to_json(r.profile);
@@ -155,12 +166,14 @@ nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_n
                 {"long_extensions", r.stats.long_extensions},
                 {"standard_extensions", r.stats.standard_extensions},
                 {"time_s", r.stats.time_s}};
-  if (r.stats.speculations_replayed > 0) j["stats"]["speculations_replayed"] = r.stats.speculations_replayed;
+  if (r.stats.speculations_replayed > 0)
+    j["stats"]["speculations_replayed"] = r.stats.speculations_replayed;
   if (r.stats.commit_s > 0) {
     j["stats"]["speculate_s"] = r.stats.speculate_s;
     j["stats"]["commit_s"] = r.stats.commit_s;
   }
-  if (r.stats.rewire_only_iterations > 0) j["stats"]["rewire_only_iterations"] = r.stats.rewire_only_iterations;
+  if (r.stats.rewire_only_iterations > 0)
+    j["stats"]["rewire_only_iterations"] = r.stats.rewire_only_iterations;
   return j;
 }
 
@@ -191,9 +204,11 @@ Solver::Solver(const PlaneScenario& scenario, PlannerKind kind, const PlannerSet
   settings.validate();
   scenario.validate();
   if (scenario.cost_type == CostType::Integral)
-    impl_ = std::make_unique<SolverOn<IntegralProblem>>(scenario, make_integral_problem(scenario), kind, settings);
+    impl_ = std::make_unique<SolverOn<IntegralProblem>>(scenario, make_integral_problem(scenario),
+                                                        kind, settings);
   else
-    impl_ = std::make_unique<SolverOn<WorkProblem>>(scenario, make_work_problem(scenario), kind, settings);
+    impl_ = std::make_unique<SolverOn<WorkProblem>>(scenario, make_work_problem(scenario), kind,
+                                                    settings);
 }
 Solver::~Solver() = default;
 PlanResult Solver::solve() { return impl_->solve(); }

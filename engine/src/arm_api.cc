@@ -28,8 +28,9 @@ PlanResult plan(const ArmScenario& scenario, PlannerKind kind, const PlannerSett
   settings.validate();
   scenario.validate();
   if (kind == PlannerKind::CarrtM)
-    throw InputError("planner 'carrt-m' (unicycle motion primitives) does not apply to arm scenario '" +
-                     scenario.name + "'; use rrt, rrtstar, carrt-w, scerrt or tcerrt");
+    throw InputError(
+        "planner 'carrt-m' (unicycle motion primitives) does not apply to arm scenario '" +
+        scenario.name + "'; use rrt, rrtstar, carrt-w, scerrt or tcerrt");
   return with_arm_problem(scenario, [&](const auto& problem) {
     Planner<std::decay_t<decltype(problem)>> planner(problem, kind, settings);
     return planner.solve();
@@ -56,7 +57,8 @@ PathCheck check_path(const ArmScenario& s, const std::vector<std::vector<double>
       qs.push_back(q);
     }
     double d0 = 0;
-    for (std::size_t k = 0; k < s.dim(); ++k) d0 += (qs[0][k] - p.start[k]) * (qs[0][k] - p.start[k]);
+    for (std::size_t k = 0; k < s.dim(); ++k)
+      d0 += (qs[0][k] - p.start[k]) * (qs[0][k] - p.start[k]);
     if (std::sqrt(d0) > 1e-9) {
       out.problem = "path does not start at the start";
       return out;

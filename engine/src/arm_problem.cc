@@ -9,7 +9,9 @@
 namespace carrt {
 namespace {
 
-const char* side_name(kernels::ArmSide s) { return s == kernels::ArmSide::Right ? "right" : "left"; }
+const char* side_name(kernels::ArmSide s) {
+  return s == kernels::ArmSide::Right ? "right" : "left";
+}
 constexpr const char* kCapsuleName[2] = {"upper arm", "forearm"};
 
 }  // namespace
@@ -26,7 +28,8 @@ spatial::Box3 ArmCollisionModel::torso() { return {{-0.055, -0.07, -0.08}, {0.04
 spatial::Box3 ArmCollisionModel::legs() { return {{-0.06, -0.09, -0.333}, {0.08, 0.09, -0.085}}; }
 spatial::Sphere3 ArmCollisionModel::head() { return {{0.0, 0.0, 0.18}, 0.065}; }
 
-ArmCollisionModel::ArmCollisionModel(std::vector<kernels::ArmSide> arms, std::vector<spatial::Box3> obstacles,
+ArmCollisionModel::ArmCollisionModel(std::vector<kernels::ArmSide> arms,
+                                     std::vector<spatial::Box3> obstacles,
                                      const std::vector<FixedArm>& fixed)
     : arms_(std::move(arms)) {
   boxes_ = {torso(), legs()};
@@ -40,7 +43,8 @@ ArmCollisionModel::ArmCollisionModel(std::vector<kernels::ArmSide> arms, std::ve
     for (int c = 0; c < 2; ++c) {
       const auto& cap = caps[static_cast<std::size_t>(c)];
       fixed_caps_.push_back(cap);
-      fixed_bounds_.push_back({cap.a.cwiseMin(cap.b).array() - cap.radius, cap.a.cwiseMax(cap.b).array() + cap.radius});
+      fixed_bounds_.push_back(
+          {cap.a.cwiseMin(cap.b).array() - cap.radius, cap.a.cwiseMax(cap.b).array() + cap.radius});
       fixed_names_.push_back(std::string("fixed ") + side_name(f.side) + " " + kCapsuleName[c]);
     }
   }
@@ -61,12 +65,14 @@ bool ArmCollisionModel::scan(const double* q, OnHit&& on_hit) const {
         if (spatial::capsule_hits_box(cap, boxes_[b])) return on_hit(i, c, box_names_[b]);
       if (spatial::capsule_hits_sphere(cap, h)) return on_hit(i, c, std::string("head"));
       for (std::size_t f = 0; f < fixed_caps_.size(); ++f)
-        if (spatial::capsule_hits_capsule(cap, fixed_caps_[f])) return on_hit(i, c, fixed_names_[f]);
+        if (spatial::capsule_hits_capsule(cap, fixed_caps_[f]))
+          return on_hit(i, c, fixed_names_[f]);
     }
   if (n == 2)
     for (int c = 0; c < 2; ++c)
       for (int d = 0; d < 2; ++d)
-        if (spatial::capsule_hits_capsule(caps[0][static_cast<std::size_t>(c)], caps[1][static_cast<std::size_t>(d)]))
+        if (spatial::capsule_hits_capsule(caps[0][static_cast<std::size_t>(c)],
+                                          caps[1][static_cast<std::size_t>(d)]))
           return on_hit(0, c, std::string(side_name(arms_[1])) + " " + kCapsuleName[d]);
   return false;
 }
@@ -134,7 +140,8 @@ bool ArmCollisionModel::motion_free(const double* a, const double* b, std::size_
   const std::size_t arms = arms_.size();
   const std::size_t dim = arms * kernels::kArmJoints;
   const spatial::Sphere3 h = head();
-  const Eigen::Vector3d head_lo = h.center.array() - h.radius, head_hi = h.center.array() + h.radius;
+  const Eigen::Vector3d head_lo = h.center.array() - h.radius,
+                        head_hi = h.center.array() + h.radius;
   constexpr double kRadius[2] = {kernels::kUpperArmRadius, kernels::kForearmRadius};
   for (std::size_t k0 = 1; k0 < n; k0 += kLanes) {
     // Lanes past the last interior point repeat it (their answer is ignored).
@@ -181,15 +188,19 @@ bool ArmCollisionModel::motion_free(const double* a, const double* b, std::size_
 
 template <int D, kernels::ArmEnergyModel M>
 ArmProblem<D, M> make_arm_problem(const ArmScenario& s) {
-  if (s.dim() != static_cast<std::size_t>(D) || s.start.size() != s.dim() || s.goal_center.size() != s.dim())
-    throw InputError("arm scenario '" + s.name + "': expected " + std::to_string(D) + " joint angles");
+  if (s.dim() != static_cast<std::size_t>(D) || s.start.size() != s.dim() ||
+      s.goal_center.size() != s.dim())
+    throw InputError("arm scenario '" + s.name + "': expected " + std::to_string(D) +
+                     " joint angles");
   if (s.energy.model != M) throw InputError("arm scenario '" + s.name + "': energy model mismatch");
   ArmProblem<D, M> p{};
   for (std::size_t a = 0; a < s.arms.size(); ++a) {
     const auto lim = kernels::nao_arm_limits(s.arms[a]);
     for (int j = 0; j < kernels::kArmJoints; ++j) {
-      p.lo[a * kernels::kArmJoints + static_cast<std::size_t>(j)] = lim.lo[static_cast<std::size_t>(j)];
-      p.hi[a * kernels::kArmJoints + static_cast<std::size_t>(j)] = lim.hi[static_cast<std::size_t>(j)];
+      p.lo[a * kernels::kArmJoints + static_cast<std::size_t>(j)] =
+          lim.lo[static_cast<std::size_t>(j)];
+      p.hi[a * kernels::kArmJoints + static_cast<std::size_t>(j)] =
+          lim.hi[static_cast<std::size_t>(j)];
     }
     p.objective.sides[a] = s.arms[a];
   }
@@ -218,8 +229,10 @@ ArmProblem<D, M> make_arm_problem(const ArmScenario& s) {
 }
 
 template ArmProblem<5, kernels::ArmEnergyModel::Abs> make_arm_problem(const ArmScenario&);
-template ArmProblem<5, kernels::ArmEnergyModel::MechanicalWork> make_arm_problem(const ArmScenario&);
+template ArmProblem<5, kernels::ArmEnergyModel::MechanicalWork> make_arm_problem(
+    const ArmScenario&);
 template ArmProblem<10, kernels::ArmEnergyModel::Abs> make_arm_problem(const ArmScenario&);
-template ArmProblem<10, kernels::ArmEnergyModel::MechanicalWork> make_arm_problem(const ArmScenario&);
+template ArmProblem<10, kernels::ArmEnergyModel::MechanicalWork> make_arm_problem(
+    const ArmScenario&);
 
 }  // namespace carrt

@@ -11,14 +11,16 @@
 namespace carrt {
 namespace {
 
-using nlohmann::json;
 using kernels::ArmSide;
+using nlohmann::json;
 using namespace json_fields;
 
 std::vector<double> numbers(const json& v, const std::string& path, std::size_t n) {
-  if (!v.is_array() || v.size() != n) fail_field(path, "must be an array of " + std::to_string(n) + " numbers");
+  if (!v.is_array() || v.size() != n)
+    fail_field(path, "must be an array of " + std::to_string(n) + " numbers");
   std::vector<double> out;
-  for (std::size_t i = 0; i < n; ++i) out.push_back(number(v[i], path + "[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < n; ++i)
+    out.push_back(number(v[i], path + "[" + std::to_string(i) + "]"));
   return out;
 }
 
@@ -39,8 +41,8 @@ std::string fmt(double v) {
 }
 
 // Limits, then collisions, of a joint vector for `arms` (field names for the messages).
-void check_configuration(const std::vector<ArmSide>& arms, const std::vector<double>& q, const std::string& field,
-                         const ArmCollisionModel& model) {
+void check_configuration(const std::vector<ArmSide>& arms, const std::vector<double>& q,
+                         const std::string& field, const ArmCollisionModel& model) {
   for (std::size_t a = 0; a < arms.size(); ++a) {
     const auto lim = kernels::nao_arm_limits(arms[a]);
     for (int j = 0; j < kernels::kArmJoints; ++j) {
@@ -48,8 +50,8 @@ void check_configuration(const std::vector<ArmSide>& arms, const std::vector<dou
       const auto ju = static_cast<std::size_t>(j);
       if (!(q[i] >= lim.lo[ju] && q[i] <= lim.hi[ju]))
         fail_field(field + "[" + std::to_string(i) + "]",
-                   fmt(q[i]) + " is outside the limits of " + arm_joint_name(arms[a], j) + " [" + fmt(lim.lo[ju]) +
-                       ", " + fmt(lim.hi[ju]) + "]");
+                   fmt(q[i]) + " is outside the limits of " + arm_joint_name(arms[a], j) + " [" +
+                       fmt(lim.lo[ju]) + ", " + fmt(lim.hi[ju]) + "]");
     }
   }
   const std::string hit = model.describe(q.data());
@@ -59,8 +61,8 @@ void check_configuration(const std::vector<ArmSide>& arms, const std::vector<dou
 }  // namespace
 
 std::string arm_joint_name(ArmSide side, int j) {
-  static constexpr const char* kNames[kernels::kArmJoints] = {"ShoulderPitch", "ShoulderRoll", "ElbowYaw",
-                                                              "ElbowRoll", "WristYaw"};
+  static constexpr const char* kNames[kernels::kArmJoints] = {"ShoulderPitch", "ShoulderRoll",
+                                                              "ElbowYaw", "ElbowRoll", "WristYaw"};
   return std::string(side == ArmSide::Right ? "R" : "L") + kNames[j];
 }
 
@@ -70,19 +72,22 @@ void ArmScenario::validate() const {
   for (std::size_t i = 0; i < fixed_arms.size(); ++i) {
     for (const auto a : arms)
       if (a == fixed_arms[i].side)
-        fail_field("space.fixed_arms[" + std::to_string(i) + "]", std::string("the ") + side_word(a) +
-                                                                      " arm is already a moving arm");
+        fail_field("space.fixed_arms[" + std::to_string(i) + "]",
+                   std::string("the ") + side_word(a) + " arm is already a moving arm");
     for (std::size_t k = 0; k < i; ++k)
       if (fixed_arms[k].side == fixed_arms[i].side)
         fail_field("space.fixed_arms[" + std::to_string(i) + "]", "names the same arm twice");
   }
-  if (start.size() != dim()) fail_field("start", "must be an array of " + std::to_string(dim()) + " numbers");
+  if (start.size() != dim())
+    fail_field("start", "must be an array of " + std::to_string(dim()) + " numbers");
   if (goal_center.size() != dim())
     fail_field("goal.center", "must be an array of " + std::to_string(dim()) + " numbers");
   if (!(goal_radius > 0) || !std::isfinite(goal_radius)) fail_field("goal.radius", "must be > 0");
-  if (!(energy.epsilon >= 0) || !std::isfinite(energy.epsilon)) fail_field("cost.epsilon", "must be >= 0");
+  if (!(energy.epsilon >= 0) || !std::isfinite(energy.epsilon))
+    fail_field("cost.epsilon", "must be >= 0");
   if (!(energy.step > 0) || !std::isfinite(energy.step)) fail_field("cost.step", "must be > 0");
-  if (!(collision_step > 0) || !std::isfinite(collision_step)) fail_field("collision_step", "must be > 0");
+  if (!(collision_step > 0) || !std::isfinite(collision_step))
+    fail_field("collision_step", "must be > 0");
   for (std::size_t i = 0; i < obstacles.size(); ++i)
     for (int k = 0; k < 3; ++k)
       if (!(obstacles[i].min[k] < obstacles[i].max[k]))
@@ -106,12 +111,15 @@ ArmScenario arm_scenario_from_json(const json& j) {
   const json& space = require(j, "", "space");
   check_keys(space, "space", {"type", "arms", "fixed_arms"});
   const std::string stype = string_at(require(space, "space", "type"), "space.type");
-  if (stype != "nao_arms") fail_field("space.type", "unknown space type '" + stype + "' (expected \"nao_arms\")");
+  if (stype != "nao_arms")
+    fail_field("space.type", "unknown space type '" + stype + "' (expected \"nao_arms\")");
   const json& arms = require(space, "space", "arms");
   if (!arms.is_array() || arms.empty() || arms.size() > 2)
     fail_field("space.arms", "must be [\"right\"], [\"left\"] or [\"right\", \"left\"]");
-  for (std::size_t i = 0; i < arms.size(); ++i) s.arms.push_back(side_of(arms[i], "space.arms[" + std::to_string(i) + "]"));
-  if (s.arms.size() == 2 && s.arms[0] == s.arms[1]) fail_field("space.arms", "names the same arm twice");
+  for (std::size_t i = 0; i < arms.size(); ++i)
+    s.arms.push_back(side_of(arms[i], "space.arms[" + std::to_string(i) + "]"));
+  if (s.arms.size() == 2 && s.arms[0] == s.arms[1])
+    fail_field("space.arms", "names the same arm twice");
   if (space.contains("fixed_arms")) {
     const json& fa = space.at("fixed_arms");
     if (!fa.is_array()) fail_field("space.fixed_arms", "must be an array");
@@ -140,11 +148,13 @@ ArmScenario arm_scenario_from_json(const json& j) {
     for (std::size_t i = 0; i < obs.size(); ++i) {
       const std::string p = "obstacles[" + std::to_string(i) + "]";
       const std::string t = string_at(require(obs[i], p, "type"), p + ".type");
-      if (t != "box") fail_field(p + ".type", "unknown obstacle type '" + t + "' (expected \"box\")");
+      if (t != "box")
+        fail_field(p + ".type", "unknown obstacle type '" + t + "' (expected \"box\")");
       check_keys(obs[i], p, {"type", "min", "max"});
       const auto mn = numbers(require(obs[i], p, "min"), p + ".min", 3);
       const auto mx = numbers(require(obs[i], p, "max"), p + ".max", 3);
-      if (!(mn[0] < mx[0] && mn[1] < mx[1] && mn[2] < mx[2])) fail_field(p, "box min must be < max");
+      if (!(mn[0] < mx[0] && mn[1] < mx[1] && mn[2] < mx[2]))
+        fail_field(p, "box min must be < max");
       s.obstacles.push_back({{mn[0], mn[1], mn[2]}, {mx[0], mx[1], mx[2]}});
     }
   }
@@ -152,12 +162,16 @@ ArmScenario arm_scenario_from_json(const json& j) {
   const json& cost = require(j, "", "cost");
   check_keys(cost, "cost", {"type", "model", "epsilon"});
   const std::string ct = string_at(require(cost, "cost", "type"), "cost.type");
-  if (ct != "arm_energy") fail_field("cost.type", "unknown cost type '" + ct + "' (expected \"arm_energy\")");
+  if (ct != "arm_energy")
+    fail_field("cost.type", "unknown cost type '" + ct + "' (expected \"arm_energy\")");
   if (cost.contains("model")) {
     const std::string m = string_at(cost.at("model"), "cost.model");
-    if (m == "abs") s.energy.model = kernels::ArmEnergyModel::Abs;
-    else if (m == "mw") s.energy.model = kernels::ArmEnergyModel::MechanicalWork;
-    else fail_field("cost.model", "unknown energy model '" + m + "' (expected \"abs\" or \"mw\")");
+    if (m == "abs")
+      s.energy.model = kernels::ArmEnergyModel::Abs;
+    else if (m == "mw")
+      s.energy.model = kernels::ArmEnergyModel::MechanicalWork;
+    else
+      fail_field("cost.model", "unknown energy model '" + m + "' (expected \"abs\" or \"mw\")");
   }
   if (cost.contains("epsilon")) s.energy.epsilon = number(cost.at("epsilon"), "cost.epsilon");
   if (!(s.energy.epsilon >= 0)) fail_field("cost.epsilon", "must be >= 0");

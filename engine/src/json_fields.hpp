@@ -3,10 +3,9 @@
 // arm_scenario.cc for the Nao arms), so that both give the same messages,
 // "scenario field 'cost.map.file': missing", and apply the same limits
 // (kMaxMagnitude) to every number. Internal to the engine library.
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "carrt/engine/errors.hpp"
@@ -34,7 +33,8 @@ inline const json& require(const json& obj, const std::string& prefix, const cha
 // Unknown keys are errors: a misspelt optional field would otherwise silently
 // fall back to its default. A non-object is one too: its optional fields would all
 // read as absent.
-inline void check_keys(const json& obj, const std::string& prefix, std::initializer_list<const char*> allowed) {
+inline void check_keys(const json& obj, const std::string& prefix,
+                       std::initializer_list<const char*> allowed) {
   if (!obj.is_object()) fail_field(prefix.empty() ? "(top level)" : prefix, "must be an object");
   for (const auto& item : obj.items()) {
     bool ok = false;
@@ -60,7 +60,8 @@ inline double number_or(const json& obj, const std::string& prefix, const char* 
   return number(obj.at(key), join(prefix, key));
 }
 
-inline double positive_or(const json& obj, const std::string& prefix, const char* key, double dflt) {
+inline double positive_or(const json& obj, const std::string& prefix, const char* key,
+                          double dflt) {
   const double v = number_or(obj, prefix, key, dflt);
   if (!(v > 0)) fail_field(join(prefix, key), "must be > 0");
   return v;

@@ -25,7 +25,8 @@ namespace carrt {
 
 void ReferenceSettings::validate() const {
   if (!std::isfinite(spacing) || spacing < 0)
-    throw InputError("reference setting 'spacing' must be a finite number >= 0 (0: the map's grid spacing)");
+    throw InputError(
+        "reference setting 'spacing' must be a finite number >= 0 (0: the map's grid spacing)");
   if (neighbourhood != 8 && neighbourhood != 16 && neighbourhood != 32)
     throw InputError("reference setting 'neighbourhood' must be 8, 16 or 32");
   if (refine_rounds < 0) throw InputError("reference setting 'refine_rounds' must be >= 0");
@@ -34,7 +35,8 @@ void ReferenceSettings::validate() const {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kMaxLatticeNodes = 2.5e7;  // 14 bytes a point plus the heap: under 1 GB; the GP maps' cap
+constexpr double kMaxLatticeNodes =
+    2.5e7;  // 14 bytes a point plus the heap: under 1 GB; the GP maps' cap
 using Move = std::array<int, 2>;
 
 /// The standard 8/16/32-connected move sets: every (dx, dy) with
@@ -60,7 +62,9 @@ struct Lattice {
   Point2 at(int i, int j) const {
     return {start[0] + static_cast<double>(j - sj) * h, start[1] + static_cast<double>(i - si) * h};
   }
-  Point2 at(std::uint32_t v) const { return at(static_cast<int>(v) / nx, static_cast<int>(v) % nx); }
+  Point2 at(std::uint32_t v) const {
+    return at(static_cast<int>(v) / nx, static_cast<int>(v) % nx);
+  }
 };
 
 Lattice make_lattice(const PlaneScenario& s, double h) {
@@ -71,9 +75,14 @@ Lattice make_lattice(const PlaneScenario& s, double h) {
   const double down = steps(s.start[1] - s.lo[1]), up = steps(s.hi[1] - s.start[1]);
   const double nx = left + right + 1, ny = down + up + 1;
   if (nx * ny > kMaxLatticeNodes)
-    throw InputError("reference setting 'spacing': the lattice would have " + std::to_string(nx * ny) +
-                     " points (more than 2.5e7); use a coarser spacing");
-  return {s.start, h, static_cast<int>(nx), static_cast<int>(ny), static_cast<int>(left), static_cast<int>(down)};
+    throw InputError("reference setting 'spacing': the lattice would have " +
+                     std::to_string(nx * ny) + " points (more than 2.5e7); use a coarser spacing");
+  return {s.start,
+          h,
+          static_cast<int>(nx),
+          static_cast<int>(ny),
+          static_cast<int>(left),
+          static_cast<int>(down)};
 }
 
 struct LatticePath {
@@ -89,8 +98,8 @@ struct LatticePath {
 /// into settled nodes and beyond the goal's cost are never computed, i.e. at
 /// most about half of the 2.9 M edges of a 301 x 301 lattice with 32 moves
 /// (0.1-0.6 s on the shared scenarios, serially; the SIMD batch kernel was
-/// slower here, 32 short segments per node fill its lanes poorly). dist[] sums the edge costs in path
-/// order, exactly as check_path does, so the lattice cost is the path's cost.
+/// slower here, 32 short segments per node fill its lanes poorly). dist[] sums the edge costs in
+/// path order, exactly as check_path does, so the lattice cost is the path's cost.
 template <class Problem>
 LatticePath lattice_search(const Problem& p, const Lattice& lat, const std::vector<Move>& moves,
                            tbb::task_arena& arena) {
@@ -203,7 +212,8 @@ class Refiner {
       truncate_at_goal();
       subdivide(max_len);
       for (double step = 2 * h_; step >= h_ / 256.0; step *= 0.5)
-        for (const std::size_t w : {std::size_t{16}, std::size_t{8}, std::size_t{4}, std::size_t{2}, std::size_t{1}})
+        for (const std::size_t w :
+             {std::size_t{16}, std::size_t{8}, std::size_t{4}, std::size_t{2}, std::size_t{1}})
           for (int sweep = 0; sweep < kMaxSweeps; ++sweep)
             if (move_sweep(w, step) <= kRoundTol * total()) break;
       truncate_at_goal();
@@ -224,10 +234,15 @@ class Refiner {
   // Relative gain below which a sweep or round counts as converged: far below
   // the accuracy a reference needs, and looser values stop too early.
   static constexpr double kRoundTol = 1e-6;
-  static constexpr double kAcceptTol = 1e-12;  // relative gain a change must bring (beats rounding noise)
+  static constexpr double kAcceptTol =
+      1e-12;  // relative gain a change must bring (beats rounding noise)
 
-  double cost(const Point2& a, const Point2& b) const { return p_.objective.motion_cost(a, b).value; }
-  static bool better(double candidate, double current) { return candidate < current - kAcceptTol * current; }
+  double cost(const Point2& a, const Point2& b) const {
+    return p_.objective.motion_cost(a, b).value;
+  }
+  static bool better(double candidate, double current) {
+    return candidate < current - kAcceptTol * current;
+  }
   double total() const { return std::accumulate(seg_.begin(), seg_.end(), 0.0); }
 
   /// (a) Drops vertex i when the direct segment from i-1 to i+1 is valid and
@@ -235,7 +250,9 @@ class Refiner {
   /// pile vertices up, and dropping one changes the cost by rounding only.
   /// Where the direct segment is blocked, tries cutting the corner instead.
   void shortcut_pass() {
-    const auto close = [&](const Point2& a, const Point2& b) { return std::hypot(b[0] - a[0], b[1] - a[1]) <= 1e-9 * h_; };
+    const auto close = [&](const Point2& a, const Point2& b) {
+      return std::hypot(b[0] - a[0], b[1] - a[1]) <= 1e-9 * h_;
+    };
     std::size_t i = 1;
     while (i + 1 < pts_.size()) {
       if (p_.segment_valid(pts_[i - 1], pts_[i + 1])) {
@@ -268,7 +285,8 @@ class Refiner {
     for (double t = 0.5; t >= 1.0 / 1024; t *= 0.5) {
       const Point2 q1{v[0] + t * (a[0] - v[0]), v[1] + t * (a[1] - v[1])};
       const Point2 q2{v[0] + t * (b[0] - v[0]), v[1] + t * (b[1] - v[1])};
-      if (!p_.segment_valid(a, q1) || !p_.segment_valid(q1, q2) || !p_.segment_valid(q2, b)) continue;
+      if (!p_.segment_valid(a, q1) || !p_.segment_valid(q1, q2) || !p_.segment_valid(q2, b))
+        continue;
       const std::array<double, 3> c{cost(a, q1), cost(q1, q2), cost(q2, b)};
       const double sum = c[0] + c[1] + c[2];
       if (sum < best && better(sum, now)) {
@@ -338,8 +356,14 @@ class Refiner {
   /// The start stays fixed; the last vertex only moves within the goal disc.
   Proposal propose(std::size_t c, std::size_t w, double step) const {
     static constexpr double kDiag = 0.70710678118654752;
-    static constexpr std::array<std::array<double, 2>, 8> kDirs{{{1, 0}, {kDiag, kDiag}, {0, 1}, {-kDiag, kDiag},
-                                                                 {-1, 0}, {-kDiag, -kDiag}, {0, -1}, {kDiag, -kDiag}}};
+    static constexpr std::array<std::array<double, 2>, 8> kDirs{{{1, 0},
+                                                                 {kDiag, kDiag},
+                                                                 {0, 1},
+                                                                 {-kDiag, kDiag},
+                                                                 {-1, 0},
+                                                                 {-kDiag, -kDiag},
+                                                                 {0, -1},
+                                                                 {kDiag, -kDiag}}};
     const std::size_t n = pts_.size();
     const std::size_t first = c >= w ? c - w + 1 : 1;
     const std::size_t last = std::min(c + w - 1, n - 1);
@@ -353,7 +377,9 @@ class Refiner {
     double best_cost = before;
     std::vector<Point2> q(last - first + 1);
     std::vector<double> cs(s1 - s0 + 1);
-    const auto at = [&](std::size_t k) -> const Point2& { return k >= first && k <= last ? q[k - first] : pts_[k]; };
+    const auto at = [&](std::size_t k) -> const Point2& {
+      return k >= first && k <= last ? q[k - first] : pts_[k];
+    };
     // A single vertex also tries the pull towards the chord of its neighbours:
     // that tautens the path around an obstacle corner, where every compass
     // move is blocked or costlier (pattern search stalls on such boundaries).
@@ -386,7 +412,8 @@ class Refiner {
       for (std::size_t s = s0; s <= s1 && ok; ++s) ok = p_.segment_valid(at(s), at(s + 1));
       if (!ok) continue;
       double sum = 0;
-      for (std::size_t s = s0; s <= s1 && sum < best_cost; ++s) sum += cs[s - s0] = cost(at(s), at(s + 1));
+      for (std::size_t s = s0; s <= s1 && sum < best_cost; ++s)
+        sum += cs[s - s0] = cost(at(s), at(s + 1));
       if (sum < best_cost && better(sum, before)) {
         best_cost = sum;
         best.moved = true;
@@ -409,14 +436,17 @@ class Refiner {
       const std::size_t count = (pts_.size() - 1 - first_centre) / (2 * w) + 1;
       std::vector<Proposal> props(count);
       arena_.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count), [&](const tbb::blocked_range<std::size_t>& r) {
-          for (std::size_t k = r.begin(); k != r.end(); ++k) props[k] = propose(first_centre + 2 * w * k, w, step);
-        });
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                            for (std::size_t k = r.begin(); k != r.end(); ++k)
+                              props[k] = propose(first_centre + 2 * w * k, w, step);
+                          });
       });
       for (const auto& pr : props) {
         if (!pr.moved) continue;
         std::copy(pr.q.begin(), pr.q.end(), pts_.begin() + static_cast<std::ptrdiff_t>(pr.first));
-        std::copy(pr.c.begin(), pr.c.end(), seg_.begin() + static_cast<std::ptrdiff_t>(pr.first - 1));
+        std::copy(pr.c.begin(), pr.c.end(),
+                  seg_.begin() + static_cast<std::ptrdiff_t>(pr.first - 1));
         gain += pr.gain;
       }
     }
@@ -445,7 +475,8 @@ template <class Problem>
 ReferenceResult solve_on(const Problem& p, const PlaneScenario& s, const ReferenceSettings& rs) {
   const double h = rs.spacing > 0 ? rs.spacing : std::min(s.map->hx(), s.map->hy());
   const Lattice lat = make_lattice(s, h);
-  tbb::task_arena arena(rs.threads == 0 ? tbb::task_arena::automatic : static_cast<int>(rs.threads));
+  tbb::task_arena arena(rs.threads == 0 ? tbb::task_arena::automatic
+                                        : static_cast<int>(rs.threads));
 
   ReferenceResult out;
   out.lattice_nodes = lat.size();
@@ -469,7 +500,8 @@ ReferenceResult solve_on(const Problem& p, const PlaneScenario& s, const Referen
     out.path = as_path(lp.points);
     check = check_path(s, out.path);
   }
-  if (!check.valid) throw std::logic_error("reference_solve: the path is invalid: " + check.problem);
+  if (!check.valid)
+    throw std::logic_error("reference_solve: the path is invalid: " + check.problem);
   out.cost = check.cost;
   return out;
 }

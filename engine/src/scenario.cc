@@ -69,7 +69,8 @@ std::shared_ptr<const kernels::Grid2> load_map(const json& cost, const std::stri
     const auto axis = static_cast<double>(kMaxGpAxisPoints);
     if (!(nx * ny <= static_cast<double>(kMaxGridCells)) || !(nx <= axis) || !(ny <= axis))
       fail_field(join(mp, "resolution"), "too fine for the bounds (more than the limit of " +
-                                             std::to_string(kMaxGpAxisPoints) + " points along an axis)");
+                                             std::to_string(kMaxGpAxisPoints) +
+                                             " points along an axis)");
     grid = gaussian_process_grid(seed.get<std::uint64_t>(), ls, res, b, range[0], range[1]);
   } else if (type == "file") {
     const std::string file = string_field(m, mp, "file");
@@ -110,8 +111,8 @@ kernels::Grid2 read_grid_csv(std::istream& in, const double bounds[2][2], const 
   g.ymin = bounds[1][0];
   g.ymax = bounds[1][1];
   auto fail = [&](std::size_t row, std::size_t col, const char* what) {
-    throw InputError("grid file '" + name + "': row " + std::to_string(row) + ", column " + std::to_string(col) +
-                     ": " + what);
+    throw InputError("grid file '" + name + "': row " + std::to_string(row) + ", column " +
+                     std::to_string(col) + ": " + what);
   };
   std::size_t row = 0;
   std::string line;
@@ -123,7 +124,8 @@ kernels::Grid2 read_grid_csv(std::istream& in, const double bounds[2][2], const 
     if (line.find_first_not_of(" \t") == std::string::npos) return;
     std::size_t cols = 0;
     const char* p = line.c_str();
-    // The end of the line, not the first NUL: an embedded NUL byte must not hide the rest of the line.
+    // The end of the line, not the first NUL: an embedded NUL byte must not hide the rest of the
+    // line.
     const char* const line_end = p + line.size();
     while (true) {
       char* end = nullptr;
@@ -131,10 +133,11 @@ kernels::Grid2 read_grid_csv(std::istream& in, const double bounds[2][2], const 
       const double v = std::strtod(p, &end);
       if (end == p) fail(row, cols + 1, "not a number");
       if (!std::isfinite(v)) fail(row, cols + 1, "value is NaN or infinite");
-      if (!(std::fabs(v) <= kMaxMagnitude)) fail(row, cols + 1, "magnitude above the limit of 1e15");
+      if (!(std::fabs(v) <= kMaxMagnitude))
+        fail(row, cols + 1, "magnitude above the limit of 1e15");
       if (g.values.size() >= kMaxGridCells)
-        throw InputError("grid file '" + name + "': more than the limit of " + std::to_string(kMaxGridCells) +
-                         " values");
+        throw InputError("grid file '" + name + "': more than the limit of " +
+                         std::to_string(kMaxGridCells) + " values");
       g.values.push_back(v);
       ++cols;
       p = end;
@@ -145,8 +148,9 @@ kernels::Grid2 read_grid_csv(std::istream& in, const double bounds[2][2], const 
     }
     if (g.cols == 0) g.cols = cols;
     if (cols != g.cols) {
-      throw InputError("grid file '" + name + "': ragged rows (row " + std::to_string(row) + " has " +
-                       std::to_string(cols) + " values, the first row " + std::to_string(g.cols) + ")");
+      throw InputError("grid file '" + name + "': ragged rows (row " + std::to_string(row) +
+                       " has " + std::to_string(cols) + " values, the first row " +
+                       std::to_string(g.cols) + ")");
     }
     ++g.rows;
   };
@@ -162,14 +166,15 @@ kernels::Grid2 read_grid_csv(std::istream& in, const double bounds[2][2], const 
     if (got == 0) break;
     total += got;
     if (total > kMaxGridFileBytes)
-      throw InputError("grid file '" + name + "': larger than the limit of " + std::to_string(kMaxGridFileBytes) +
-                       " bytes");
+      throw InputError("grid file '" + name + "': larger than the limit of " +
+                       std::to_string(kMaxGridFileBytes) + " bytes");
     // Search only the new bytes for the first newline: rescanning a long pending line
     // for every block would be quadratic.
     const std::size_t old_size = pending.size();
     pending.append(block.data(), got);
     std::size_t from = 0;
-    for (std::size_t nl = pending.find('\n', old_size); nl != std::string::npos; nl = pending.find('\n', from)) {
+    for (std::size_t nl = pending.find('\n', old_size); nl != std::string::npos;
+         nl = pending.find('\n', from)) {
       parse_line(pending.data() + from, nl - from);
       from = nl + 1;
     }
@@ -178,7 +183,8 @@ kernels::Grid2 read_grid_csv(std::istream& in, const double bounds[2][2], const 
   if (!pending.empty()) parse_line(pending.data(), pending.size());
   if (in.bad()) throw InputError("grid file '" + name + "': cannot be read");
   if (g.rows == 0) throw InputError("grid file '" + name + "': empty");
-  if (g.rows < 2 || g.cols < 2) throw InputError("grid file '" + name + "': needs at least 2 rows and 2 columns");
+  if (g.rows < 2 || g.cols < 2)
+    throw InputError("grid file '" + name + "': needs at least 2 rows and 2 columns");
   return g;
 }
 
@@ -240,7 +246,8 @@ kernels::Grid2 gaussian_process_grid(std::uint64_t seed, double length_scale, do
   g.values.resize(g.rows * g.cols);
   for (std::size_t i = 0; i < g.rows; ++i)
     for (std::size_t j = 0; j < g.cols; ++j)
-      g.values[i * g.cols + j] = lo + (f(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) - fmin) * scale;
+      g.values[i * g.cols + j] =
+          lo + (f(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) - fmin) * scale;
   return g;
 }
 
@@ -257,7 +264,8 @@ void PlaneScenario::validate() const {
   if (!inside(start)) fail_field("start", "outside space.bounds");
   if (obstacles.contains(start[0], start[1])) fail_field("start", "inside an obstacle");
   if (!inside(goal_center)) fail_field("goal.center", "outside space.bounds");
-  if (obstacles.contains(goal_center[0], goal_center[1])) fail_field("goal.center", "inside an obstacle");
+  if (obstacles.contains(goal_center[0], goal_center[1]))
+    fail_field("goal.center", "inside an obstacle");
   if (!(goal_radius > 0)) fail_field("goal.radius", "must be > 0");
   if (!(epsilon >= 0)) fail_field("cost.epsilon", "must be >= 0");
   if (!(robot.speed > 0)) fail_field("robot.speed", "must be > 0");
@@ -265,13 +273,16 @@ void PlaneScenario::validate() const {
   if (!map) fail_field("cost.map", "missing");
   if (map->rows < 2 || map->cols < 2 || map->values.size() != map->rows * map->cols)
     fail_field("cost.map", "needs at least 2 rows and 2 columns of values");
-  if (!(map->xmin < map->xmax) || !(map->ymin < map->ymax)) fail_field("cost.map.bounds", "min must be < max");
+  if (!(map->xmin < map->xmax) || !(map->ymin < map->ymax))
+    fail_field("cost.map.bounds", "min must be < max");
   for (double v : {map->xmin, map->xmax, map->ymin, map->ymax})
-    if (!(std::fabs(v) <= kMaxMagnitude)) fail_field("cost.map.bounds", "magnitude above the limit of 1e15");
+    if (!(std::fabs(v) <= kMaxMagnitude))
+      fail_field("cost.map.bounds", "magnitude above the limit of 1e15");
   for (double v : map->values)
     if (!std::isfinite(v)) fail_field("cost.map", "holds a NaN or infinite value");
   for (double v : map->values)
-    if (!(std::fabs(v) <= kMaxMagnitude)) fail_field("cost.map", "holds a value of magnitude above the limit of 1e15");
+    if (!(std::fabs(v) <= kMaxMagnitude))
+      fail_field("cost.map", "holds a value of magnitude above the limit of 1e15");
   if (cost_type == CostType::Integral)
     for (double v : map->values)
       if (v < 0) fail_field("cost.map", "cost map holds a negative value");
@@ -280,13 +291,16 @@ void PlaneScenario::validate() const {
 PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& base_dir) {
   PlaneScenario s;
   if (!j.is_object()) fail_field("(top level)", "must be a JSON object");
-  check_keys(j, "", {"name", "description", "generator", "space", "start", "goal", "obstacles", "robot", "cost"});
+  check_keys(
+      j, "",
+      {"name", "description", "generator", "space", "start", "goal", "obstacles", "robot", "cost"});
   if (j.contains("name")) s.name = string_field(j, "", "name");
 
   const json& space = require(j, "", "space");
   const std::string stype = string_field(space, "space", "type");
   check_keys(space, "space", {"type", "bounds"});
-  if (stype != "plane") fail_field("space.type", "unknown space type '" + stype + "' (expected \"plane\")");
+  if (stype != "plane")
+    fail_field("space.type", "unknown space type '" + stype + "' (expected \"plane\")");
   double b[2][2];
   bounds2(require(space, "space", "bounds"), "space.bounds", b);
   s.lo[0] = b[0][0];
@@ -306,7 +320,8 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
     if (!obs.is_array()) fail_field("obstacles", "must be an array");
     // Every collision check visits every obstacle, so the count bounds the cost of each edge.
     if (obs.size() > kMaxObstacles)
-      fail_field("obstacles", "more than the limit of " + std::to_string(kMaxObstacles) + " obstacles");
+      fail_field("obstacles",
+                 "more than the limit of " + std::to_string(kMaxObstacles) + " obstacles");
     for (std::size_t i = 0; i < obs.size(); ++i) {
       const std::string p = "obstacles[" + std::to_string(i) + "]";
       const std::string t = string_field(obs[i], p, "type");
@@ -323,7 +338,8 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
         if (!(r > 0)) fail_field(p + ".radius", "must be > 0");
         s.obstacles.circles.push_back({{c[0], c[1]}, r});
       } else {
-        fail_field(p + ".type", "unknown obstacle type '" + t + "' (expected \"box\" or \"circle\")");
+        fail_field(p + ".type",
+                   "unknown obstacle type '" + t + "' (expected \"box\" or \"circle\")");
       }
     }
   }
@@ -331,7 +347,8 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
   if (j.contains("robot")) {
     const json& r = j.at("robot");
     const std::string rt = string_field(r, "robot", "type");
-    if (rt != "unicycle") fail_field("robot.type", "unknown robot type '" + rt + "' (expected \"unicycle\")");
+    if (rt != "unicycle")
+      fail_field("robot.type", "unknown robot type '" + rt + "' (expected \"unicycle\")");
     check_keys(r, "robot", {"type", "speed", "dt"});
     s.robot.speed = positive_or(r, "robot", "speed", 2.0);
     s.robot.dt = positive_or(r, "robot", "dt", 0.01);
@@ -346,7 +363,8 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
     s.cost_type = CostType::Integral;
     s.map = load_map(cost, "cost", base_dir, b, true);
   } else if (ct == "mechanical_work") {
-    check_keys(cost, "cost", {"type", "epsilon", "mass", "mu", "rho", "area", "cd", "speed", "map"});
+    check_keys(cost, "cost",
+               {"type", "epsilon", "mass", "mu", "rho", "area", "cd", "speed", "map"});
     s.cost_type = CostType::MechanicalWork;
     s.work.epsilon = s.epsilon;
     s.work.mass = positive_or(cost, "cost", "mass", 9.0);
@@ -359,7 +377,8 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
       if (number_or(cost, "cost", k, 0.0) < 0) fail_field(join("cost", k), "must be >= 0");
     s.map = load_map(cost, "cost", base_dir, b, false);
   } else {
-    fail_field("cost.type", "unknown cost type '" + ct + "' (expected \"integral\" or \"mechanical_work\")");
+    fail_field("cost.type",
+               "unknown cost type '" + ct + "' (expected \"integral\" or \"mechanical_work\")");
   }
   s.validate();
   return s;
@@ -376,8 +395,8 @@ nlohmann::json read_scenario_json(const std::filesystem::path& file) {
                       std::to_string(kMaxScenarioFileBytes) + " bytes");
   };
   std::error_code ec;
-  if (std::filesystem::is_regular_file(file, ec) && std::filesystem::file_size(file, ec) > kMaxScenarioFileBytes &&
-      !ec)
+  if (std::filesystem::is_regular_file(file, ec) &&
+      std::filesystem::file_size(file, ec) > kMaxScenarioFileBytes && !ec)
     throw too_large();
   std::string text;
   std::vector<char> block(1 << 16);

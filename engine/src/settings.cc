@@ -19,12 +19,18 @@ PlannerKind parse_planner_kind(std::string_view name) {
 
 std::string_view planner_name(PlannerKind kind) {
   switch (kind) {
-    case PlannerKind::Rrt: return "rrt";
-    case PlannerKind::RrtStar: return "rrtstar";
-    case PlannerKind::CarrtW: return "carrt-w";
-    case PlannerKind::CarrtM: return "carrt-m";
-    case PlannerKind::Scerrt: return "scerrt";
-    case PlannerKind::Tcerrt: return "tcerrt";
+    case PlannerKind::Rrt:
+      return "rrt";
+    case PlannerKind::RrtStar:
+      return "rrtstar";
+    case PlannerKind::CarrtW:
+      return "carrt-w";
+    case PlannerKind::CarrtM:
+      return "carrt-m";
+    case PlannerKind::Scerrt:
+      return "scerrt";
+    case PlannerKind::Tcerrt:
+      return "tcerrt";
   }
   return "?";
 }
@@ -41,20 +47,24 @@ void PlannerSettings::validate() const {
   require(std::isfinite(range) && range > 0, "range", "must be > 0");
   require(std::isfinite(rewire_factor) && rewire_factor > 0, "rewire_factor", "must be > 0");
   require(goal_bias >= 0 && goal_bias < 1, "goal_bias", "must be in [0, 1)");
-  require(std::isfinite(ce_threshold) && ce_threshold > range, "ce_threshold", "(eta) must be > range (rho)");
+  require(std::isfinite(ce_threshold) && ce_threshold > range, "ce_threshold",
+          "(eta) must be > range (rho)");
   require(ce_primitives >= 1, "ce_primitives", "(m) must be >= 1");
   require(ce_elite_near > 0 && ce_elite_near <= 1, "ce_elite_near", "(eta_a) must be in (0, 1]");
   require(ce_elite > 0 && ce_elite <= ce_elite_near, "ce_elite", "(eta_b) must be in (0, eta_a]");
-  require(ce_samples >= 2 && ce_elite * ce_samples >= 2, "ce_samples", "(N_t) must give eta_b N_t >= 2");
+  require(ce_samples >= 2 && ce_elite * ce_samples >= 2, "ce_samples",
+          "(N_t) must give eta_b N_t >= 2");
   require(ce_iterations >= 1, "ce_iterations", "must be >= 1");
   require(std::isfinite(ce_init_sigma) && ce_init_sigma > 0, "ce_init_sigma", "must be > 0");
   require(std::isfinite(ce_min_sigma) && ce_min_sigma > 0, "ce_min_sigma", "must be > 0");
   require(std::isfinite(u_max) && u_max > 0, "u_max", "must be > 0");
-  require(std::isfinite(ce_heading_sigma) && ce_heading_sigma >= 0, "ce_heading_sigma", "must be >= 0");
+  require(std::isfinite(ce_heading_sigma) && ce_heading_sigma >= 0, "ce_heading_sigma",
+          "must be >= 0");
   require(max_vertices == 0 || max_vertices >= 2, "max_vertices", "must be 0 (unlimited) or >= 2");
   require(round_samples <= 4096, "round_samples", "must be <= 4096");
   for (std::size_t i = 0; i < checkpoints_s.size(); ++i)
-    require(std::isfinite(checkpoints_s[i]) && checkpoints_s[i] > 0 && (i == 0 || checkpoints_s[i] > checkpoints_s[i - 1]),
+    require(std::isfinite(checkpoints_s[i]) && checkpoints_s[i] > 0 &&
+                (i == 0 || checkpoints_s[i] > checkpoints_s[i - 1]),
             "checkpoints_s", "must be finite, > 0 and strictly increasing");
   require(ce_sampling_share >= 0 && ce_sampling_share < 1, "ce_sampling_share",
           "(p_ce) must be in [0, 1): the uniform share keeps RRT*'s guarantees");

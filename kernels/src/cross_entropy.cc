@@ -21,7 +21,8 @@ std::vector<std::size_t> select_smallest(const std::vector<double>& scores, std:
   return idx;
 }
 
-void refit_gaussians(const std::vector<const double*>& elites, double min_var, GaussianPrimitives& g) {
+void refit_gaussians(const std::vector<const double*>& elites, double min_var,
+                     GaussianPrimitives& g) {
   // In place and without temporaries: this runs between two parallel CE
   // evaluations while the other workers wait, once per CE iteration.
   const auto n = static_cast<double>(elites.size());
@@ -40,7 +41,8 @@ void refit_gaussians(const std::vector<const double*>& elites, double min_var, G
       for (Eigen::Index b = 0; b <= a; ++b) {
         double sum = 0;
         for (const double* e : elites)
-          sum += (e[off + static_cast<std::size_t>(a)] - mu[a]) * (e[off + static_cast<std::size_t>(b)] - mu[b]);
+          sum += (e[off + static_cast<std::size_t>(a)] - mu[a]) *
+                 (e[off + static_cast<std::size_t>(b)] - mu[b]);
         s(a, b) = s(b, a) = sum / n;
       }
       s(a, a) += min_var;

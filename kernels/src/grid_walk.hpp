@@ -8,7 +8,6 @@
 
 namespace carrt::kernels::detail {
 
-
 // Parameter values t in (0,1) where a + t (b - a) crosses the grid lines of one axis,
 // walked in increasing order.
 struct AxisCrossings {
@@ -41,7 +40,6 @@ struct AxisCrossings {
   double peek() const { return t_next < t_end ? t_next : std::numeric_limits<double>::infinity(); }
   void advance() { t_next += t_step; }
 };
-
 
 /// Calls piece(t0, t1) for consecutive parameter intervals of a -> b inside which
 /// the clamped bilinear map restricted to the segment is one polynomial of

@@ -12,8 +12,11 @@ namespace {
 // The right arm from the Nao H25 V5 URDF (issue 5): joint origins in the parent
 // frame, axes (0 = x, 1 = y, 2 = z), hand tip in the wrist frame, link masses and
 // centres of mass in each link's own frame.
-constexpr double kOrigin[kArmJoints][3] = {
-    {0.0, -0.098, 0.100}, {0.0, 0.0, 0.0}, {0.105, -0.015, 0.0}, {0.0, 0.0, 0.0}, {0.05595, 0.0, 0.0}};
+constexpr double kOrigin[kArmJoints][3] = {{0.0, -0.098, 0.100},
+                                           {0.0, 0.0, 0.0},
+                                           {0.105, -0.015, 0.0},
+                                           {0.0, 0.0, 0.0},
+                                           {0.05595, 0.0, 0.0}};
 constexpr int kAxis[kArmJoints] = {1, 2, 0, 2, 0};
 constexpr double kHand[3] = {0.05775, 0.0, -0.01213};
 constexpr double kMass[kArmJoints] = {0.09304, 0.15777, 0.06483, 0.07761, 0.18533};
@@ -41,8 +44,10 @@ Eigen::Vector3d apply(const Eigen::Vector3d col[3], const double v[3], double ys
 
 ArmLimits nao_arm_limits(ArmSide side) {
   if (side == ArmSide::Right)
-    return {{-2.08567, -1.32645, -2.08567, 0.0349066, -1.82387}, {2.08567, 0.314159, 2.08567, 1.54462, 1.82387}};
-  return {{-2.08567, -0.314159, -2.08567, -1.54462, -1.82387}, {2.08567, 1.32645, 2.08567, -0.0349066, 1.82387}};
+    return {{-2.08567, -1.32645, -2.08567, 0.0349066, -1.82387},
+            {2.08567, 0.314159, 2.08567, 1.54462, 1.82387}};
+  return {{-2.08567, -0.314159, -2.08567, -1.54462, -1.82387},
+          {2.08567, 1.32645, 2.08567, -0.0349066, 1.82387}};
 }
 
 double nao_arm_mass() {
@@ -54,7 +59,8 @@ double nao_arm_mass() {
 ArmFrames nao_arm_fk(ArmSide side, const double* q) {
   const double ys = side == ArmSide::Right ? 1.0 : -1.0;
   ArmFrames f;
-  Eigen::Vector3d col[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+  Eigen::Vector3d col[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                            Eigen::Vector3d::UnitZ()};
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (int j = 0; j < kArmJoints; ++j) {
     p += apply(col, kOrigin[j], ys);
@@ -150,7 +156,8 @@ double arm_edge_energy(const ArmSide* sides, std::size_t n_arms, const double* a
       // Trapezoid rule on |tau_j|: end points weigh half.
       Eigen::Matrix<double, kArmJoints, 1> sum = Eigen::Matrix<double, kArmJoints, 1>::Zero();
       for (std::size_t k = 0; k <= n; ++k) {
-        const Eigen::Matrix<double, kArmJoints, 1> tau = nao_arm_torques(sides[arm], at(k)).cwiseAbs();
+        const Eigen::Matrix<double, kArmJoints, 1> tau =
+            nao_arm_torques(sides[arm], at(k)).cwiseAbs();
         sum += (k == 0 || k == n) ? Eigen::Matrix<double, kArmJoints, 1>(0.5 * tau) : tau;
       }
       for (int j = 0; j < kArmJoints; ++j) energy += sum[j] * dq[j];

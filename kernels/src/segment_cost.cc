@@ -1,11 +1,11 @@
 #include "carrt/kernels/segment_cost.hpp"
 
-#include "grid_walk.hpp"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+
+#include "grid_walk.hpp"
 
 namespace carrt::kernels {
 
@@ -35,8 +35,9 @@ struct CellQuadratic {
 
 // Always inlined: left to GCC it stayed a call per cell piece, and the scalar
 // kernels took 5-20 % longer (docs/performance.md, edge costs).
-[[gnu::always_inline]] inline CellQuadratic cell_quadratic(const Grid2& map, const double a[2], double dx,
-                                                           double dy, double t0, double t1, double inv_hx,
+[[gnu::always_inline]] inline CellQuadratic cell_quadratic(const Grid2& map, const double a[2],
+                                                           double dx, double dy, double t0,
+                                                           double t1, double inv_hx,
                                                            double inv_hy) {
   const double tm = 0.5 * (t0 + t1);
   const AxisPiece px = axis_piece(a[0], dx, tm, map.xmin, inv_hx, map.cols);
@@ -44,8 +45,8 @@ struct CellQuadratic {
   const double* r0 = &map.values[py.cell * map.cols + px.cell];
   const double* r1 = r0 + map.cols;
   const double A = r0[0], B = r0[1] - r0[0], C = r1[0] - r0[0], E = r1[1] - r1[0] - r0[1] + r0[0];
-  return {A + B * px.w0 + C * py.w0 + E * px.w0 * py.w0, B * px.sw + C * py.sw + E * (px.w0 * py.sw + py.w0 * px.sw),
-          E * px.sw * py.sw};
+  return {A + B * px.w0 + C * py.w0 + E * px.w0 * py.w0,
+          B * px.sw + C * py.sw + E * (px.w0 * py.sw + py.w0 * px.sw), E * px.sw * py.sw};
 }
 }  // namespace
 
@@ -66,8 +67,8 @@ double line_integral_exact(const Grid2& map, const double a[2], const double b[2
   return sum * length;
 }
 
-void line_integral_exact_batch(const Grid2& map, const double* ax, const double* ay, const double* bx,
-                               const double* by, std::size_t n, double* out) {
+void line_integral_exact_batch(const Grid2& map, const double* ax, const double* ay,
+                               const double* bx, const double* by, std::size_t n, double* out) {
   if constexpr (!simd::kGathersPay) {
     for (std::size_t i = 0; i < n; ++i) {
       const double a[2] = {ax[i], ay[i]}, b[2] = {bx[i], by[i]};
@@ -80,7 +81,8 @@ void line_integral_exact_batch(const Grid2& map, const double* ax, const double*
   constexpr double kInf = std::numeric_limits<double>::infinity();
   for (std::size_t base = 0; base < n; base += kLanes) {
     const std::size_t count = std::min(kLanes, n - base);
-    alignas(64) std::array<double, kLanes> a0{}, a1{}, d0{}, d1{}, len{}, xn{}, xs{}, xe{}, yn{}, ys{}, ye{}, t_start{};
+    alignas(64) std::array<double, kLanes> a0{}, a1{}, d0{}, d1{}, len{}, xn{}, xs{}, xe{}, yn{},
+        ys{}, ye{}, t_start{};
     for (std::size_t l = 0; l < kLanes; ++l) {
       const std::size_t i = base + (l < count ? l : 0);
       a0[l] = ax[i];
@@ -108,14 +110,15 @@ void line_integral_exact_batch(const Grid2& map, const double* ax, const double*
     const double inv_hx = static_cast<double>(map.cols - 1) / (map.xmax - map.xmin);
     const double inv_hy = static_cast<double>(map.rows - 1) / (map.ymax - map.ymin);
     // The same closed form per cell as line_integral_exact, one segment per lane.
-    auto axis = [](const Batch& a, const Batch& d, const Batch& tm, double lo, double inv_h, std::size_t points,
-                   Batch& cell, Batch& w0, Batch& sw) {
+    auto axis = [](const Batch& a, const Batch& d, const Batch& tm, double lo, double inv_h,
+                   std::size_t points, Batch& cell, Batch& w0, Batch& sw) {
       const Batch g_mid = (a + tm * d - lo) * inv_h;
       const double last = static_cast<double>(points - 1);
       const simd::Mask below = g_mid <= 0.0, above = g_mid >= last;
       const Batch inside_cell = simd::vmin(simd::vfloor(g_mid), Batch(last - 1.0));
       cell = simd::select(below, Batch(0.0), simd::select(above, Batch(last - 1.0), inside_cell));
-      w0 = simd::select(below, Batch(0.0), simd::select(above, Batch(1.0), (a - lo) * inv_h - inside_cell));
+      w0 = simd::select(below, Batch(0.0),
+                        simd::select(above, Batch(1.0), (a - lo) * inv_h - inside_cell));
       sw = simd::select(below | above, Batch(0.0), d * inv_h);
     };
     const auto cols = static_cast<std::int64_t>(map.cols);
@@ -176,8 +179,10 @@ double mechanical_work_segment_sampled(const Grid2& height, const MechanicalWork
     const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(piece / p.max_step - 1e-9)));
     const double ds = piece / static_cast<double>(n);
     for (std::size_t k = 1; k <= n; ++k) {
-      const double t = k == n ? t1 : t0 + (t1 - t0) * static_cast<double>(k) / static_cast<double>(n);
-      const double h = t >= 1.0 ? height.sample(b[0], b[1]) : height.sample(a[0] + t * dx, a[1] + t * dy);
+      const double t =
+          k == n ? t1 : t0 + (t1 - t0) * static_cast<double>(k) / static_cast<double>(n);
+      const double h =
+          t >= 1.0 ? height.sample(b[0], b[1]) : height.sample(a[0] + t * dx, a[1] + t * dy);
       sum += mechanical_work_step(p, ds, h - h_prev);
       h_prev = h;
     }

@@ -6,15 +6,16 @@
 
 namespace carrt::spatial {
 
-double point_segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+double point_segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                              const Eigen::Vector3d& b) {
   const Eigen::Vector3d d = b - a;
   const double dd = d.squaredNorm();
   const double t = dd == 0 ? 0.0 : std::clamp((p - a).dot(d) / dd, 0.0, 1.0);
   return (p - (a + t * d)).norm();
 }
 
-double segment_segment_distance(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
-                                const Eigen::Vector3d& q2) {
+double segment_segment_distance(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
+                                const Eigen::Vector3d& p2, const Eigen::Vector3d& q2) {
   constexpr double tiny = 1e-30;
   const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
@@ -64,9 +65,12 @@ double segment_box_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, 
     for (int k = 0; k < 3; ++k) {
       const double pk = a[k] + tm * d[k];
       double bound;
-      if (pk < box.min[k]) bound = box.min[k];
-      else if (pk > box.max[k]) bound = box.max[k];
-      else continue;
+      if (pk < box.min[k])
+        bound = box.min[k];
+      else if (pk > box.max[k])
+        bound = box.max[k];
+      else
+        continue;
       const double off = a[k] - bound;
       qa += d[k] * d[k];
       qb += 2 * d[k] * off;

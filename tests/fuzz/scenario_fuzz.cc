@@ -94,7 +94,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       write_file(work_dir() / "s.json", payload, split);
       const std::size_t csv_at = split < n ? split + 1 : n;
       write_file(work_dir() / "grid.csv", payload + csv_at, n - csv_at);
-      std::visit([](const auto& sc) { check_scenario(sc); }, carrt::load_any_scenario(work_dir() / "s.json"));
+      std::visit([](const auto& sc) { check_scenario(sc); },
+                 carrt::load_any_scenario(work_dir() / "s.json"));
     }
   } catch (const carrt::InputError&) {
     // The documented outcome of bad input.

@@ -22,7 +22,8 @@ class ArmCollisionModel {
   ArmCollisionModel() = default;
   ArmCollisionModel(std::vector<kernels::ArmSide> arms, std::vector<spatial::Box3> obstacles,
                     const std::vector<FixedArm>& fixed);
-  /// True when the arms at q (5 angles per moving arm) touch anything. O(arms x (obstacles + arms)).
+  /// True when the arms at q (5 angles per moving arm) touch anything. O(arms x (obstacles +
+  /// arms)).
   bool collides(const double* q) const;
   /// "" when q is free, else what touches what ("right forearm meets obstacle 0").
   std::string describe(const double* q) const;
@@ -49,10 +50,12 @@ class ArmCollisionModel {
   std::vector<std::string> box_names_;
   std::vector<spatial::Capsule3> fixed_caps_;
   std::vector<std::string> fixed_names_;
-  std::vector<spatial::Box3> fixed_bounds_;  // fixed_caps_' bounding boxes, grown by their radii (motion_free)
+  std::vector<spatial::Box3>
+      fixed_bounds_;  // fixed_caps_' bounding boxes, grown by their radii (motion_free)
 };
 
-/// The two capsules of an arm at joint angles q: upper arm (shoulder -> elbow), forearm (elbow -> tip).
+/// The two capsules of an arm at joint angles q: upper arm (shoulder -> elbow), forearm (elbow ->
+/// tip).
 std::array<spatial::Capsule3, 2> arm_capsules(kernels::ArmSide side, const double* q);
 
 /// Arm energy (kernels::arm_edge_energy) as a planner objective. kSymmetric holds
@@ -128,8 +131,10 @@ template <int D, kernels::ArmEnergyModel M>
 ArmProblem<D, M> make_arm_problem(const ArmScenario& s);
 
 extern template ArmProblem<5, kernels::ArmEnergyModel::Abs> make_arm_problem(const ArmScenario&);
-extern template ArmProblem<5, kernels::ArmEnergyModel::MechanicalWork> make_arm_problem(const ArmScenario&);
+extern template ArmProblem<5, kernels::ArmEnergyModel::MechanicalWork> make_arm_problem(
+    const ArmScenario&);
 extern template ArmProblem<10, kernels::ArmEnergyModel::Abs> make_arm_problem(const ArmScenario&);
-extern template ArmProblem<10, kernels::ArmEnergyModel::MechanicalWork> make_arm_problem(const ArmScenario&);
+extern template ArmProblem<10, kernels::ArmEnergyModel::MechanicalWork> make_arm_problem(
+    const ArmScenario&);
 
 }  // namespace carrt

@@ -27,14 +27,14 @@ struct FixedArm {
 /// immutable once built. validate() enforces the contract.
 struct ArmScenario {
   std::string name = "unnamed";
-  std::vector<kernels::ArmSide> arms;      // 1 or 2 distinct arms
-  std::vector<FixedArm> fixed_arms;        // arms held still (not in `arms`)
-  std::vector<double> start;               // 5 * arms.size() joint angles
-  std::vector<double> goal_center;         // same size; the goal is ||q - goal_center|| <= goal_radius
-  double goal_radius = 0.1;                // rad, > 0
-  std::vector<spatial::Box3> obstacles;    // closed boxes, torso frame
-  kernels::ArmEnergyParams energy;         // model, epsilon, integration step (docs/arm.md)
-  double collision_step = 0.02;            // rad: edges are checked at most this far apart in joint space
+  std::vector<kernels::ArmSide> arms;  // 1 or 2 distinct arms
+  std::vector<FixedArm> fixed_arms;    // arms held still (not in `arms`)
+  std::vector<double> start;           // 5 * arms.size() joint angles
+  std::vector<double> goal_center;     // same size; the goal is ||q - goal_center|| <= goal_radius
+  double goal_radius = 0.1;            // rad, > 0
+  std::vector<spatial::Box3> obstacles;  // closed boxes, torso frame
+  kernels::ArmEnergyParams energy;       // model, epsilon, integration step (docs/arm.md)
+  double collision_step = 0.02;  // rad: edges are checked at most this far apart in joint space
 
   /// Number of joint angles in a state (5 or 10).
   std::size_t dim() const { return arms.size() * kernels::kArmJoints; }

@@ -26,7 +26,8 @@ void sort_by_total(const std::vector<C>& cand, std::vector<std::size_t>& order) 
 }
 
 template <class C, class Check>
-std::size_t first_free_by_total(std::vector<C>& cand, std::vector<std::size_t>& order, int picks, Check&& check) {
+std::size_t first_free_by_total(std::vector<C>& cand, std::vector<std::size_t>& order, int picks,
+                                Check&& check) {
   const std::size_t n = cand.size();
   for (int pick = 0; pick < picks; ++pick) {
     std::size_t best = n;

@@ -23,7 +23,8 @@ using Point2 = std::array<double, 2>;
 struct IntegralObjective : AdditiveCost {
   static constexpr bool kSymmetric = true;
   std::shared_ptr<const kernels::Grid2> map;
-  std::shared_ptr<const kernels::RankGrid2> rank_map;  // map's ranking copy (make_integral_problem sets it)
+  std::shared_ptr<const kernels::RankGrid2>
+      rank_map;  // map's ranking copy (make_integral_problem sets it)
   double epsilon = 0.01;
   double min_cost = 0.0;  // min of the map, for the heuristic
 
@@ -35,7 +36,8 @@ struct IntegralObjective : AdditiveCost {
     return {(min_cost + epsilon) * kernels::planar_length(b[0] - a[0], b[1] - a[1])};
   }
   /// Exact costs of the segments from[i] -> to, several per SIMD batch.
-  void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to, double* out) const {
+  void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to,
+                       double* out) const {
     constexpr std::size_t kChunk = 64;  // stack buffers: no allocation per Choose_Parent
     std::array<double, kChunk> ax, ay, bx, by;
     bx.fill(to[0]);
@@ -46,8 +48,10 @@ struct IntegralObjective : AdditiveCost {
         ax[i] = (*from[base + i])[0];
         ay[i] = (*from[base + i])[1];
       }
-      kernels::line_integral_exact_batch(*map, ax.data(), ay.data(), bx.data(), by.data(), c, out + base);
-      for (std::size_t i = 0; i < c; ++i) out[base + i] += epsilon * kernels::planar_length(to[0] - ax[i], to[1] - ay[i]);
+      kernels::line_integral_exact_batch(*map, ax.data(), ay.data(), bx.data(), by.data(), c,
+                                         out + base);
+      for (std::size_t i = 0; i < c; ++i)
+        out[base + i] += epsilon * kernels::planar_length(to[0] - ax[i], to[1] - ay[i]);
     }
   }
   /// Cost of one rollout step (trapezoid rule), used only to rank CE samples.
@@ -67,7 +71,8 @@ struct IntegralObjective : AdditiveCost {
 struct MechanicalWorkObjective : AdditiveCost {
   static constexpr bool kSymmetric = false;
   std::shared_ptr<const kernels::Grid2> height;
-  std::shared_ptr<const kernels::RankGrid2> rank_height;  // height's ranking copy (make_work_problem sets it)
+  std::shared_ptr<const kernels::RankGrid2>
+      rank_height;  // height's ranking copy (make_work_problem sets it)
   kernels::MechanicalWorkParams params;
 
   Cost motion_cost(const Point2& a, const Point2& b) const {
@@ -76,7 +81,8 @@ struct MechanicalWorkObjective : AdditiveCost {
   Cost heuristic(const Point2& a, const Point2& b) const {
     return {params.epsilon * kernels::planar_length(b[0] - a[0], b[1] - a[1])};
   }
-  void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to, double* out) const {
+  void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to,
+                       double* out) const {
     for (std::size_t i = 0; i < n; ++i) out[i] = motion_cost(*from[i], to).value;
   }
   double step_cost(double x0, double y0, double x1, double y1) const {
@@ -149,7 +155,8 @@ struct PlaneProblem {
         const double dy = y - c.center[1];
         if (!(dy * dy <= c.radius * c.radius)) continue;
         const double half = std::sqrt(std::max(0.0, c.radius * c.radius - dy * dy));
-        columns(c.center[0] - half, c.center[0] + half, [&](double x) { return spatial::point_in_circle(c, x, y); });
+        columns(c.center[0] - half, c.center[0] + half,
+                [&](double x) { return spatial::point_in_circle(c, x, y); });
       }
       for (const auto v : blocked) free += v ? 0 : 1;
     }
@@ -162,8 +169,15 @@ using WorkProblem = PlaneProblem<MechanicalWorkObjective>;
 
 template <class O>
 PlaneProblem<O> make_plane_problem(const PlaneScenario& s, O objective) {
-  PlaneProblem<O> p{{s.lo[0], s.lo[1]}, {s.hi[0], s.hi[1]}, s.start,  s.goal_center,
-                    s.goal_radius,      s.obstacles,         s.robot, std::move(objective), {}};
+  PlaneProblem<O> p{{s.lo[0], s.lo[1]},
+                    {s.hi[0], s.hi[1]},
+                    s.start,
+                    s.goal_center,
+                    s.goal_radius,
+                    s.obstacles,
+                    s.robot,
+                    std::move(objective),
+                    {}};
   auto& f = p.feasibility;
   for (int k = 0; k < 2; ++k) {
     f.lo[k] = s.lo[k];

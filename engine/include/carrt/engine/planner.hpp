@@ -29,9 +29,9 @@
 #include "carrt/engine/tsan_annotations.hpp"
 #include "carrt/kernels/cross_entropy.hpp"
 #include "carrt/kernels/polyline_batch.hpp"
+#include "carrt/kernels/rng.hpp"
 #include "carrt/kernels/rollout_batch.hpp"
 #include "carrt/kernels/simd.hpp"
-#include "carrt/kernels/rng.hpp"
 #include "carrt/kernels/unicycle.hpp"
 #include "carrt/spatial/kd_index.hpp"
 
@@ -118,7 +118,8 @@ class Planner {
         rng_(settings.seed),
         index_te_(tree_.pos),
         index_t_(tree_.pos),
-        arena_(settings.threads == 0 ? tbb::task_arena::automatic : static_cast<int>(settings.threads)) {
+        arena_(settings.threads == 0 ? tbb::task_arena::automatic
+                                     : static_cast<int>(settings.threads)) {
     s_.validate();
     if (kind_ == PlannerKind::CarrtM && !kHasUnicycle)
       throw InputError("planner 'carrt-m' needs a unicycle robot in the plane");
@@ -193,7 +194,7 @@ class Planner {
 
  private:
   using Clock = std::chrono::steady_clock;
-  static constexpr bool kHasUnicycle = requires { Problem::kHasUnicycle; } && D == 2;
+  static constexpr bool kHasUnicycle = (requires { Problem::kHasUnicycle; }) && D == 2;
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   static constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
   static constexpr std::size_t kNoIndex = std::numeric_limits<std::size_t>::max();
@@ -212,7 +213,8 @@ class Planner {
     double d2 = 0;      // squared distance to x_new (kept from a speculation's Near query)
   };
 
-  /// Buffers of one Choose_Parent / rewiring pass (one per speculation slot and one for the commit).
+  /// Buffers of one Choose_Parent / rewiring pass (one per speculation slot and one for the
+  /// commit).
   struct Scratch {
     std::vector<Candidate> cand;
     std::vector<std::size_t> order;
@@ -248,8 +250,8 @@ class Planner {
   /// One sample's speculative work (docs/parallel.md).
   struct Speculation {
     bool done = false;
-    std::size_t slot = 0;         // the worker that ran it
-    kernels::Rng rng{0};          // the sample's stream, right after Sample
+    std::size_t slot = 0;  // the worker that ran it
+    kernels::Rng rng{0};   // the sample's stream, right after Sample
     State x_rand{};
     std::uint32_t nearest = kNoVertex;
     bool has_ce = false;
@@ -296,11 +298,12 @@ class Planner {
   /// Records every checkpoint due by time `now` (all remaining ones for now = inf).
   void record_checkpoints(double now) {
     const double t = elapsed();
-    for (; next_checkpoint_ < s_.checkpoints_s.size() && s_.checkpoints_s[next_checkpoint_] <= now; ++next_checkpoint_) {
+    for (; next_checkpoint_ < s_.checkpoints_s.size() && s_.checkpoints_s[next_checkpoint_] <= now;
+         ++next_checkpoint_) {
       const bool solved = best_goal_ != kNoVertex;
-      checkpoints_.push_back({s_.checkpoints_s[next_checkpoint_], t, solved, solved ? best_cost_ : 0.0,
-                              stats_.iterations, vertices_t_, tree_.size(), stats_.ce_extensions,
-                              stats_.long_extensions});
+      checkpoints_.push_back({s_.checkpoints_s[next_checkpoint_], t, solved,
+                              solved ? best_cost_ : 0.0, stats_.iterations, vertices_t_,
+                              tree_.size(), stats_.ce_extensions, stats_.long_extensions});
     }
   }
 
@@ -310,7 +313,9 @@ class Planner {
                           std::chrono::duration<double>(std::min(s_.time_limit_s, 1e9)));
   }
   bool carrt() const { return kind_ == PlannerKind::CarrtW || kind_ == PlannerKind::CarrtM; }
-  bool out_of_time() const { return cancel_.load(std::memory_order_relaxed) || Clock::now() >= deadline_; }
+  bool out_of_time() const {
+    return cancel_.load(std::memory_order_relaxed) || Clock::now() >= deadline_;
+  }
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
   bool at_cap() const { return s_.max_vertices > 0 && tree_.size() >= s_.max_vertices; }
   /// Whether a KD block build (up to the whole index) still fits before the deadline.
@@ -320,23 +325,31 @@ class Planner {
   }
   double radius_for(double n) const { return gamma_ * std::pow(std::log(n) / n, 1.0 / D); }
   const spatial::KdIndex<D>& index_t() const { return carrt() ? index_t_ : index_te_; }
-  double edge_cost(const State& a, const State& b) const { return problem_.objective.motion_cost(a, b).value; }
-  double heuristic(const State& a, const State& b) const { return problem_.objective.heuristic(a, b).value; }
+  double edge_cost(const State& a, const State& b) const {
+    return problem_.objective.motion_cost(a, b).value;
+  }
+  double heuristic(const State& a, const State& b) const {
+    return problem_.objective.heuristic(a, b).value;
+  }
   static double distance(const State& a, const State& b) {
     double s = 0;
     for (int k = 0; k < D; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
     return std::sqrt(s);
   }
-  static double distance2(const State& a, const State& b) { return spatial::detail::squared_distance<D>(a.data(), b); }
+  static double distance2(const State& a, const State& b) {
+    return spatial::detail::squared_distance<D>(a.data(), b);
+  }
 
   // ---- Rounds of parallel growth -----------------------------------------------
   /// Speculates up to round_ samples on all workers against the frozen trees,
   /// then commits them in sample order. Workers only read the trees; the commit
   /// runs after they have all finished, so reads and writes never overlap.
   void grow_round() {
-    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(round_now_, s_.max_iterations - stats_.iterations));
+    const auto n = static_cast<std::size_t>(
+        std::min<std::uint64_t>(round_now_, s_.max_iterations - stats_.iterations));
     frozen_size_ = tree_.size();
-    r_spec_ = radius_for(std::max(static_cast<double>(frozen_size_) + 1.0, 3.0));  // >= every later radius
+    r_spec_ = radius_for(
+        std::max(static_cast<double>(frozen_size_) + 1.0, 3.0));  // >= every later radius
     t_added_.clear();
     for (const auto u : changed_log_) cost_changed_[u] = 0;
     changed_log_.clear();
@@ -350,7 +363,8 @@ class Planner {
           tbb::blocked_range<std::size_t>(0, n, 1),
           [&](const auto& r) {
             (void)hb.load(std::memory_order_acquire);
-            for (std::size_t i = r.begin(); i != r.end(); ++i) speculate(specs_[i], first + i, i == 0);
+            for (std::size_t i = r.begin(); i != r.end(); ++i)
+              speculate(specs_[i], first + i, i == 0);
             hb.fetch_add(1, std::memory_order_acq_rel);
           },
           tbb::simple_partitioner());
@@ -384,7 +398,8 @@ class Planner {
   /// only speculated for a round's first sample, a replay costs one standard
   /// extension on an otherwise idle worker, so rounds shrink late: halving at a
   /// quarter (as before) cost 4-10 % of the two-worker time to 5 % (docs/parallel.md).
-  void adapt_round(std::size_t n, std::uint64_t replayed, double speculated, Clock::time_point now) {
+  void adapt_round(std::size_t n, std::uint64_t replayed, double speculated,
+                   Clock::time_point now) {
     if (4 * replayed > 3 * n) {
       round_now_ = std::max<std::size_t>(1, round_now_ / 2);
     } else {
@@ -394,7 +409,8 @@ class Planner {
     const double left = std::chrono::duration<double>(deadline_ - now).count();
     if (per_sample > 0 && left > 0) {
       const double fit = left / 8 / per_sample;
-      if (fit < static_cast<double>(round_now_)) round_now_ = std::max<std::size_t>(1, static_cast<std::size_t>(fit));
+      if (fit < static_cast<double>(round_now_))
+        round_now_ = std::max<std::size_t>(1, static_cast<std::size_t>(fit));
     }
   }
 
@@ -525,7 +541,8 @@ class Planner {
     std::size_t chosen;
     {
       auto scope = c.prof.scope(Phase::ChooseParent);
-      cand.push_back({m.from, &fp, m.from_prev ? from_cost : tree_.cost[m.from], kUnknown, 0, kUnknown, -1});
+      cand.push_back(
+          {m.from, &fp, m.from_prev ? from_cost : tree_.cost[m.from], kUnknown, 0, kUnknown, -1});
       if (kind_ != PlannerKind::Rrt) {
         auto near_scope = c.prof.scope(Phase::Near);
         index_te_.radius(m.x.data(), r_spec_, c.s.near, c.s.kd);
@@ -711,7 +728,8 @@ class Planner {
       double along = s_.range - carried;
       while (along <= len) {
         State p;
-        for (int k = 0; k < D; ++k) p[k] = path[i - 1][k] + (path[i][k] - path[i - 1][k]) * (along / len);
+        for (int k = 0; k < D; ++k)
+          p[k] = path[i - 1][k] + (path[i][k] - path[i - 1][k]) * (along / len);
         out.push_back(p);
         along += s_.range;
       }
@@ -724,13 +742,15 @@ class Planner {
   // ---- Plan_DoubleTrees (into_t) / Plan_SingleTree (!into_t) -----------------
   /// Inserts x_new under the cheapest collision-free parent among x_nearest and
   /// Near(T_e, x_new), then rewires. Returns the new vertex or kNoVertex.
-  std::uint32_t connect(Ctx& c, const Speculation* sp, std::uint32_t nearest, const State& x_new, bool into_t) {
+  std::uint32_t connect(Ctx& c, const Speculation* sp, std::uint32_t nearest, const State& x_new,
+                        bool into_t) {
     if (distance(tree_.pos[nearest], x_new) == 0.0 || at_cap()) return kNoVertex;
     const PointMemo* memo = find_memo(sp, nearest, x_new);
     std::size_t chosen;
     {
       // A memo completes a Choose_Parent call counted by its speculation.
-      auto scope = memo ? c.prof.continue_scope(Phase::ChooseParent) : c.prof.scope(Phase::ChooseParent);
+      auto scope =
+          memo ? c.prof.continue_scope(Phase::ChooseParent) : c.prof.scope(Phase::ChooseParent);
       gather_candidates(c, nearest, x_new, memo);
       chosen = choose_parent(c, x_new);
     }
@@ -754,13 +774,15 @@ class Planner {
     auto& cand = c.s.cand;
     cand.clear();
     if (!memo) {
-      cand.push_back({nearest, &tree_.pos[nearest], tree_.cost[nearest], kUnknown, 0, kUnknown, -1});
+      cand.push_back(
+          {nearest, &tree_.pos[nearest], tree_.cost[nearest], kUnknown, 0, kUnknown, -1});
       if (kind_ == PlannerKind::Rrt) return;
       auto scope = c.prof.scope(Phase::Near);
       index_te_.radius(x_new.data(), near_radius(), c.s.near, c.s.kd);
       c.prof.add_items(Phase::Near, c.s.near.size());
       for (const auto u : c.s.near)
-        if (u != nearest) cand.push_back({u, &tree_.pos[u], tree_.cost[u], kUnknown, 0, kUnknown, -1});
+        if (u != nearest)
+          cand.push_back({u, &tree_.pos[u], tree_.cost[u], kUnknown, 0, kUnknown, -1});
       return;
     }
     Candidate first = memo->cand[0];
@@ -849,13 +871,16 @@ class Planner {
       auto edge_scope = c.prof.scope(Phase::EdgeCost, unknown.size());
       auto& edges = c.s.edges;
       edges.resize(unknown.size());
-      if constexpr (requires { problem_.objective.motion_costs_to(nullptr, std::size_t{}, x_new, nullptr); }) {
+      if constexpr (requires {
+                      problem_.objective.motion_costs_to(nullptr, std::size_t{}, x_new, nullptr);
+                    }) {
         auto& from_pos = c.s.from_pos;
         from_pos.resize(unknown.size());
         for (std::size_t k = 0; k < unknown.size(); ++k) from_pos[k] = cand[unknown[k]].p;
         problem_.objective.motion_costs_to(from_pos.data(), unknown.size(), x_new, edges.data());
       } else {
-        for (std::size_t k = 0; k < unknown.size(); ++k) edges[k] = edge_cost(*cand[unknown[k]].p, x_new);
+        for (std::size_t k = 0; k < unknown.size(); ++k)
+          edges[k] = edge_cost(*cand[unknown[k]].p, x_new);
       }
       for (std::size_t k = 0; k < unknown.size(); ++k) cand[unknown[k]].edge = edges[k];
     }
@@ -908,7 +933,6 @@ class Planner {
     }
     sort_by_total(s.cand, s.order);
   }
-
 
   /// Lines 10-23 of Algorithm 3 (into_t) or 5-10 of Algorithm 4.
   void rewire(Ctx& c, std::uint32_t v, std::size_t chosen, bool into_t) {
@@ -970,7 +994,8 @@ class Planner {
       if (u == v || u == tree_.parent[v]) continue;
       if (!(tree_.cost[u] + heuristic(tree_.pos[u], tree_.pos[v]) < best_total)) continue;
       const double e = edge_cost(tree_.pos[u], tree_.pos[v]);
-      if (!(tree_.cost[u] + e < best_total) || !collision_free(c, tree_.pos[u], tree_.pos[v])) continue;
+      if (!(tree_.cost[u] + e < best_total) || !collision_free(c, tree_.pos[u], tree_.pos[v]))
+        continue;
       best = u;
       best_total = tree_.cost[u] + e;
       best_edge = e;
@@ -1037,7 +1062,8 @@ class Planner {
     b.cost = best_cost_;
     b.t = elapsed();
     b.iterations = stats_.iterations + 1;
-    for (auto v = best_goal_; v != kNoVertex; v = tree_.parent[v]) b.path.emplace_back(tree_.pos[v].begin(), tree_.pos[v].end());
+    for (auto v = best_goal_; v != kNoVertex; v = tree_.parent[v])
+      b.path.emplace_back(tree_.pos[v].begin(), tree_.pos[v].end());
     std::reverse(b.path.begin(), b.path.end());
     trace_.push_back({b.t, b.iterations, b.cost});
     board_.publish(std::move(b));
@@ -1064,7 +1090,9 @@ class Planner {
       g.mean.push_back(mu);
       g.cov.push_back(Eigen::MatrixXd::Identity(D, D) * sigma0 * sigma0);
     }
-    auto rank = [&](const double* w, std::size_t count, double* out) { rank_waypoints(from, to, w, count, out); };
+    auto rank = [&](const double* w, std::size_t count, double* out) {
+      rank_waypoints(from, to, w, count, out);
+    };
     std::vector<double> best(P);
     for (std::size_t j = 0; j < m; ++j)
       for (std::size_t a = 0; a < k; ++a) best[j * k + a] = g.mean[j][static_cast<Eigen::Index>(a)];
@@ -1172,19 +1200,22 @@ class Planner {
   }
 
   std::size_t elite_count() const {
-    return std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(s_.ce_elite * s_.ce_samples)));
+    return std::max<std::size_t>(
+        2, static_cast<std::size_t>(std::lround(s_.ce_elite * s_.ce_samples)));
   }
 
   /// Eqs. (3)/(4): refit the Gaussians on the elites, with the best sample so
   /// far taking the place of the worst elite when it is cheaper.
   void refit(Ctx& c, const std::vector<std::size_t>& elite, double worst_elite_cost,
-             const std::vector<double>& buf, std::size_t P, const std::vector<double>& best, double best_cost,
-             kernels::GaussianPrimitives& g) {
+             const std::vector<double>& buf, std::size_t P, const std::vector<double>& best,
+             double best_cost, kernels::GaussianPrimitives& g) {
     std::vector<const double*> ptrs;
     for (const auto e : elite) ptrs.push_back(&buf[e * P]);
     if (std::isfinite(best_cost)) {
-      if (ptrs.size() < elite_count()) ptrs.push_back(best.data());
-      else if (best_cost < worst_elite_cost) ptrs.back() = best.data();
+      if (ptrs.size() < elite_count())
+        ptrs.push_back(best.data());
+      else if (best_cost < worst_elite_cost)
+        ptrs.back() = best.data();
     }
     if (ptrs.size() < 2) return;  // too few feasible samples: keep the distribution
     auto scope = c.prof.scope(Phase::CeUpdate, ptrs.size());
@@ -1212,7 +1243,7 @@ class Planner {
     };
     std::atomic<bool> late{false};
     std::atomic<std::uint64_t> hb{0};  // the handoff of grow_round
-    if (workers_.size() == 1) {  // one thread: no task arena to enter
+    if (workers_.size() == 1) {        // one thread: no task arena to enter
       for (std::size_t b = 0; b < blocks; ++b) {
         if (out_of_time()) return false;
         run(b);
@@ -1283,7 +1314,10 @@ class Planner {
               ey = y1;
               return obj.step_cost(x0, y0, x1, y1);
             },
-            [&](double x, double y) { return problem_.valid(State{x, y}); }, pts);
+            [&](double x, double y) {
+              return problem_.valid(State{x, y});
+            },
+            pts);
         if (end_dist) *end_dist = std::hypot(ex - to[0], ey - to[1]);
         return rolled;
       };
@@ -1296,7 +1330,8 @@ class Planner {
       if (best_end > arrive_tol) best_cost = kInf;
       std::vector<double> closest(best);
       double closest_end = std::isfinite(best_cost) ? best_end : kInf;
-      const auto n_near = std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(s_.ce_elite_near * static_cast<double>(N))));
+      const auto n_near = std::max<std::size_t>(
+          2, static_cast<std::size_t>(std::lround(s_.ce_elite_near * static_cast<double>(N))));
       std::vector<Eigen::MatrixXd> chol;
       for (unsigned it = 0; it < s_.ce_iterations && !out_of_time(); ++it) {
         std::uint64_t stream;
@@ -1328,15 +1363,17 @@ class Planner {
               theta[l] = theta0 + buf[(begin + l) * P];
               prim[l] = &buf[(begin + l) * P + 1];
             }
-            kernels::rollout_unicycle_batch(up, from[0], from[1], theta.data(), prim.data(), count, m,
-                                            problem_.feasibility, obj.rollout_model(), &costs[begin],
-                                            ex.data(), ey.data());
-            for (std::size_t l = 0; l < count; ++l) ends[begin + l] = std::hypot(ex[l] - to[0], ey[l] - to[1]);
+            kernels::rollout_unicycle_batch(up, from[0], from[1], theta.data(), prim.data(), count,
+                                            m, problem_.feasibility, obj.rollout_model(),
+                                            &costs[begin], ex.data(), ey.data());
+            for (std::size_t l = 0; l < count; ++l)
+              ends[begin + l] = std::hypot(ex[l] - to[0], ey[l] - to[1]);
           });
           if (c.prof.enabled()) {  // rollout steps, the items of the profile
             std::uint64_t steps = 0;
             for (std::size_t i = 0; i < N; ++i)
-              for (std::size_t j = 0; j < m; ++j) steps += static_cast<std::uint64_t>(std::lround(buf[i * P + 2 + 2 * j] / up.dt));
+              for (std::size_t j = 0; j < m; ++j)
+                steps += static_cast<std::uint64_t>(std::lround(buf[i * P + 2 + 2 * j] / up.dt));
             c.prof.add_items(Phase::CeEvaluate, steps);
           }
           if (!complete) break;
@@ -1347,7 +1384,8 @@ class Planner {
           // Layer 1: at most eta_a N_t feasible samples, those ending within
           // arrive_tol of x_rand; while fewer than two arrive, the closest ones.
           std::vector<double> end_score(N);
-          for (std::size_t i = 0; i < N; ++i) end_score[i] = std::isfinite(costs[i]) ? ends[i] : kInf;
+          for (std::size_t i = 0; i < N; ++i)
+            end_score[i] = std::isfinite(costs[i]) ? ends[i] : kInf;
           auto near_set = kernels::select_smallest(end_score, n_near);
           if (!near_set.empty() && ends[near_set[0]] < closest_end) {
             closest_end = ends[near_set[0]];
@@ -1375,7 +1413,8 @@ class Planner {
       out.cost = roll(chosen.data(), nullptr, &pts);
       if (!std::isfinite(out.cost)) return out;
       out.ok = true;
-      for (std::size_t i = 0; i + 1 < pts.size(); i += 2) out.path.push_back(State{pts[i], pts[i + 1]});
+      for (std::size_t i = 0; i + 1 < pts.size(); i += 2)
+        out.path.push_back(State{pts[i], pts[i + 1]});
     }
     return out;
   }
@@ -1397,7 +1436,9 @@ class Planner {
       r.phase_trace = prof_.trace;
       for (std::size_t k = 0; k < workers_.size() && k + 1 < r.phase_trace.tracks.size(); ++k) {
         const auto& own = workers_[k].trace.tracks;
-        if (!own.empty()) r.phase_trace.tracks[k + 1].insert(r.phase_trace.tracks[k + 1].end(), own[0].begin(), own[0].end());
+        if (!own.empty())
+          r.phase_trace.tracks[k + 1].insert(r.phase_trace.tracks[k + 1].end(), own[0].begin(),
+                                             own[0].end());
       }
     }
     if (best_goal_ != kNoVertex) {
@@ -1438,7 +1479,7 @@ class Planner {
   std::uint64_t stats_replayed_ = 0, stats_rewire_only_ = 0;
   Clock::time_point t0_{}, deadline_{};
   std::atomic<bool> cancel_{false};
-  Scratch scratch_;  // the commit's (and the sequential solve's)
+  Scratch scratch_;                      // the commit's (and the sequential solve's)
   std::vector<Scratch> worker_scratch_;  // parallel growth: one per arena slot
   PhaseProfiler prof_;  // the solving thread: commits, or everything when sequential
   std::vector<PhaseProfiler> workers_;  // parallel growth: one per arena slot
@@ -1451,9 +1492,9 @@ class Planner {
   std::size_t round_ = 1;      // the largest round
   std::size_t round_now_ = 1;  // the next round's size
   std::vector<Speculation> specs_;
-  std::uint32_t frozen_size_ = 0;          // |V_e| when the round's speculation began
-  double r_spec_ = 0;                      // the Near radius the speculation used
-  std::vector<std::uint32_t> t_added_;     // vertices that joined T since then
+  std::uint32_t frozen_size_ = 0;           // |V_e| when the round's speculation began
+  double r_spec_ = 0;                       // the Near radius the speculation used
+  std::vector<std::uint32_t> t_added_;      // vertices that joined T since then
   std::vector<std::uint8_t> cost_changed_;  // by frozen vertex: its cost changed since then
   std::vector<std::uint32_t> changed_log_;  // the vertices flagged there
 };

@@ -37,9 +37,9 @@ enum class Phase : std::uint8_t {
 };
 
 inline constexpr std::array<const char*, static_cast<std::size_t>(Phase::kCount)> kPhaseNames = {
-    "sample",      "nearest",   "near",          "ce_sample",       "ce_evaluate",
-    "ce_select",   "ce_update", "ce_extend",      "fragment",        "choose_parent",
-    "edge_cost",   "collision_check", "rewire_T", "rewire_Te",      "update_tree"};
+    "sample",    "nearest",         "near",      "ce_sample", "ce_evaluate",
+    "ce_select", "ce_update",       "ce_extend", "fragment",  "choose_parent",
+    "edge_cost", "collision_check", "rewire_T",  "rewire_Te", "update_tree"};
 
 struct PhaseStats {
   double time_s = 0.0;  // exclusive: time inside nested phases is not counted here
@@ -145,7 +145,8 @@ class PhaseProfiler {
   }
   /// A begin/end event on a worker's own track (only while tracing).
   void worker_event(std::size_t slot, Phase p, char kind) {
-    if (tracing_now_ && slot + 1 < trace.tracks.size()) trace.tracks[slot + 1].push_back({p, kind, micros(Clock::now())});
+    if (tracing_now_ && slot + 1 < trace.tracks.size())
+      trace.tracks[slot + 1].push_back({p, kind, micros(Clock::now())});
   }
   /// A begin/end event on this profiler's own track 0 (parallel growth: one
   /// profiler per worker thread, whose track 0 becomes that worker's track).
@@ -179,7 +180,9 @@ class PhaseProfiler {
  private:
   PhaseStats& at(Phase p) { return profile.phases[static_cast<std::size_t>(p)]; }
   static double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
-  double micros(Clock::time_point t) const { return std::chrono::duration<double, std::micro>(t - t0_).count(); }
+  double micros(Clock::time_point t) const {
+    return std::chrono::duration<double, std::micro>(t - t0_).count();
+  }
 
   std::array<Phase, 16> stack_{};
   int depth_ = 0;

@@ -59,6 +59,7 @@ struct ReferenceResult {
 /// ("unreachable" at the lattice's resolution: a passage narrower than the
 /// spacing may be missed). Throws InputError for an invalid scenario or
 /// settings, or a lattice of more than 2.5e7 points.
-ReferenceResult reference_solve(const PlaneScenario& scenario, const ReferenceSettings& settings = {});
+ReferenceResult reference_solve(const PlaneScenario& scenario,
+                                const ReferenceSettings& settings = {});
 
 }  // namespace carrt

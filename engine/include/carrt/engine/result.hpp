@@ -20,17 +20,18 @@ struct TraceEntry {
 /// docs/scenario-format.md). For RRT and RRT*, vertices_t == vertices_te and the
 /// CE counters are 0.
 struct SolveStats {
-  std::uint64_t iterations = 0;          // completed iterations of Algorithm 2
-  std::uint64_t vertices_t = 0;          // |V|, vertices of T (root included)
-  std::uint64_t vertices_te = 0;         // |V_e|, vertices of T_e (a superset of T)
-  std::uint64_t ce_extensions = 0;       // CE_Extend calls
-  std::uint64_t long_extensions = 0;     // CE_Extend calls that produced a path
+  std::uint64_t iterations = 0;           // completed iterations of Algorithm 2
+  std::uint64_t vertices_t = 0;           // |V|, vertices of T (root included)
+  std::uint64_t vertices_te = 0;          // |V_e|, vertices of T_e (a superset of T)
+  std::uint64_t ce_extensions = 0;        // CE_Extend calls
+  std::uint64_t long_extensions = 0;      // CE_Extend calls that produced a path
   std::uint64_t standard_extensions = 0;  // Steer attempts, fall-backs included
-  std::uint64_t speculations_replayed = 0;   // parallel growth: samples recomputed at commit (Nearest changed)
+  std::uint64_t speculations_replayed =
+      0;  // parallel growth: samples recomputed at commit (Nearest changed)
   std::uint64_t rewire_only_iterations = 0;  // iterations after max_vertices was reached
   double speculate_s = 0.0;  // parallel growth: wall time of the parallel speculation phases
-  double commit_s = 0.0;     // parallel growth: wall time of the serial commits (Amdahl's serial part)
-  double time_s = 0.0;                   // wall-clock solve time, seconds
+  double commit_s = 0.0;  // parallel growth: wall time of the serial commits (Amdahl's serial part)
+  double time_s = 0.0;    // wall-clock solve time, seconds
 };
 
 /// The state of a solve at one of PlannerSettings::checkpoints_s. A checkpoint the
@@ -71,7 +72,7 @@ struct PlanResult {
   std::vector<TraceEntry> trace;
   std::vector<Checkpoint> checkpoints;  // one per PlannerSettings::checkpoints_s entry
   SolveStats stats;
-  TreeDump tree;  // empty unless requested
+  TreeDump tree;                               // empty unless requested
   Profile profile;                             // per-phase totals (profile.enabled)
   std::vector<ProfileSample> profile_samples;  // every profile_every iterations
   PhaseTrace phase_trace;                      // when PlannerSettings::trace

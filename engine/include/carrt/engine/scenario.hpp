@@ -28,18 +28,18 @@ enum class CostType { Integral, MechanicalWork };
 /// Units: metres, seconds, radians; the map is a cost per metre (Integral) or a
 /// height in metres (MechanicalWork), edge-clamped outside its own bounds.
 struct PlaneScenario {
-  std::string name = "unnamed";           // copied to the result's "scenario"
-  double lo[2] = {0, 0};                  // space bounds: [lo[0], hi[0]] x [lo[1], hi[1]]
+  std::string name = "unnamed";  // copied to the result's "scenario"
+  double lo[2] = {0, 0};         // space bounds: [lo[0], hi[0]] x [lo[1], hi[1]]
   double hi[2] = {1, 1};
-  std::array<double, 2> start{};          // inside the bounds, outside every obstacle
-  std::array<double, 2> goal_center{};    // goal disc ||p - goal_center|| <= goal_radius
+  std::array<double, 2> start{};        // inside the bounds, outside every obstacle
+  std::array<double, 2> goal_center{};  // goal disc ||p - goal_center|| <= goal_radius
   double goal_radius = 1.0;
-  spatial::Obstacles2 obstacles;          // closed boxes and discs
-  kernels::UnicycleParams robot;          // speed (m/s) and dt (s) of the CARRT*(M) rollouts
+  spatial::Obstacles2 obstacles;  // closed boxes and discs
+  kernels::UnicycleParams robot;  // speed (m/s) and dt (s) of the CARRT*(M) rollouts
   CostType cost_type = CostType::Integral;
-  double epsilon = 0.01;                  // length regulariser, cost per metre
-  kernels::MechanicalWorkParams work;           // used when cost_type == MechanicalWork
-  std::shared_ptr<const kernels::Grid2> map;    // cost map or height map
+  double epsilon = 0.01;                      // length regulariser, cost per metre
+  kernels::MechanicalWorkParams work;         // used when cost_type == MechanicalWork
+  std::shared_ptr<const kernels::Grid2> map;  // cost map or height map
 
   /// Throws InputError naming the problem (bounds, start/goal placement, map values).
   /// O(obstacles + map cells); thread-safe (const).
@@ -86,11 +86,11 @@ kernels::Grid2 gaussian_process_grid(std::uint64_t seed, double length_scale, do
 /// memory or time. kMaxMagnitude bounds every number of a scenario and every map
 /// value, so that path costs (products of map values, lengths and physical
 /// constants summed over a path) stay far from double overflow.
-inline constexpr std::size_t kMaxGridCells = 25'000'000;       // values of one grid (file or gp)
-inline constexpr std::size_t kMaxGpAxisPoints = 2001;          // grid points per axis of a "gp" map
-inline constexpr std::uint64_t kMaxGridFileBytes = 1ull << 30;  // bytes read from one grid file
+inline constexpr std::size_t kMaxGridCells = 25'000'000;  // values of one grid (file or gp)
+inline constexpr std::size_t kMaxGpAxisPoints = 2001;     // grid points per axis of a "gp" map
+inline constexpr std::uint64_t kMaxGridFileBytes = 1ull << 30;   // bytes read from one grid file
 inline constexpr std::size_t kMaxScenarioFileBytes = 64u << 20;  // bytes of one scenario JSON file
-inline constexpr std::size_t kMaxObstacles = 10'000;            // boxes + circles
-inline constexpr double kMaxMagnitude = 1e15;                   // |number| in a scenario or map
+inline constexpr std::size_t kMaxObstacles = 10'000;             // boxes + circles
+inline constexpr double kMaxMagnitude = 1e15;                    // |number| in a scenario or map
 
 }  // namespace carrt

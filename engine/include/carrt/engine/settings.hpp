@@ -33,14 +33,14 @@ struct PlannerSettings {
   double time_limit_s = 1.0;
   std::uint64_t max_iterations = std::numeric_limits<std::uint64_t>::max();
   std::uint64_t seed = 1;
-  unsigned threads = 0;  // workers growing the trees (and evaluating CE samples); 0 = all cores
+  unsigned threads = 0;      // workers growing the trees (and evaluating CE samples); 0 = all cores
   bool record_tree = false;  // copy both trees into PlanResult::tree
   // Per-phase time / calls / items in PlanResult::profile. Off by default: its clock
   // reads cost 3-5 % of a CARRT* solve and ~20 % of RRT's tiny iterations
   // (docs/performance.md); build with -DCARRT_PROFILING=OFF to compile it out.
   bool profile = false;
-  std::uint64_t profile_every = 0;     // > 0: a cumulative snapshot every this many iterations
-  bool trace = false;                  // record phase begin/end events (bounded, see docs)
+  std::uint64_t profile_every = 0;  // > 0: a cumulative snapshot every this many iterations
+  bool trace = false;               // record phase begin/end events (bounded, see docs)
   std::uint64_t trace_full_iterations = 200;  // traced in full; later ones at doubling strides
   // Times (seconds since the solve started, increasing, each > 0) at which the
   // solve records a Checkpoint (best cost, iterations, tree sizes) in
@@ -59,16 +59,16 @@ struct PlannerSettings {
   double goal_bias = 0.05;     // probability of sampling the goal disk
 
   // CARRT* (Table I)
-  double ce_threshold = 6.0;       // eta: long extension when ||x_nearest - x_rand|| > eta
-  unsigned ce_primitives = 6;      // m
-  double ce_elite_near = 0.3;      // eta_a: share kept by terminal distance (motion primitives)
-  double ce_elite = 0.1;           // eta_b: share kept by cost
-  unsigned ce_samples = 100;       // N_t
-  unsigned ce_iterations = 10;     // N_iter (not fixed by the paper)
-  double ce_init_sigma = 0.5;      // waypoints: initial std. dev. = this * ||x_rand - x_nearest||
-  double ce_min_sigma = 1e-3;      // floor on every refitted std. dev.
+  double ce_threshold = 6.0;    // eta: long extension when ||x_nearest - x_rand|| > eta
+  unsigned ce_primitives = 6;   // m
+  double ce_elite_near = 0.3;   // eta_a: share kept by terminal distance (motion primitives)
+  double ce_elite = 0.1;        // eta_b: share kept by cost
+  unsigned ce_samples = 100;    // N_t
+  unsigned ce_iterations = 10;  // N_iter (not fixed by the paper)
+  double ce_init_sigma = 0.5;   // waypoints: initial std. dev. = this * ||x_rand - x_nearest||
+  double ce_min_sigma = 1e-3;   // floor on every refitted std. dev.
   double u_max = 1.5707963267948966;  // motion primitives: |angular velocity| bound, rad/s
-  double ce_heading_sigma = 1.0;      // motion primitives: initial std. dev. of the start heading, rad
+  double ce_heading_sigma = 1.0;  // motion primitives: initial std. dev. of the start heading, rad
 
   // SCERRT* / TCERRT* (cross-entropy sampling once a solution exists; docs/planners.md)
   double ce_sampling_share = 0.5;      // p_ce: share of samples drawn from the CE density

@@ -26,7 +26,8 @@ std::vector<std::size_t> select_smallest(const std::vector<double>& scores, std:
 /// (maximum-likelihood, eqs. 3-4); elites[e] points at the concatenated
 /// parameters of elite e. A floor `min_var` is added to the diagonal so the
 /// next sampling step never sees a singular matrix.
-void refit_gaussians(const std::vector<const double*>& elites, double min_var, GaussianPrimitives& g);
+void refit_gaussians(const std::vector<const double*>& elites, double min_var,
+                     GaussianPrimitives& g);
 
 /// Total parameter count of one sample.
 std::size_t parameter_count(const GaussianPrimitives& g);

@@ -52,8 +52,9 @@ struct PairGrid2 {
   std::size_t rows = 0;
   std::size_t cols = 0;
   double xmin = 0, xmax = 1, ymin = 0, ymax = 1;
-  double unscale = 1.0;               // multiply a lookup by this to get map units
-  std::vector<std::uint64_t> pairs;   // row-major; (value(i,j), value(i,j+1)), the last column repeated
+  double unscale = 1.0;  // multiply a lookup by this to get map units
+  std::vector<std::uint64_t>
+      pairs;  // row-major; (value(i,j), value(i,j+1)), the last column repeated
   explicit PairGrid2(const Grid2& g);
 };
 

@@ -13,9 +13,9 @@ namespace carrt::kernels {
 enum class ArmSide { Right, Left };
 
 inline constexpr int kArmJoints = 5;  // ShoulderPitch, ShoulderRoll, ElbowYaw, ElbowRoll, WristYaw
-inline constexpr double kArmGravity = 9.81;         // m/s^2, along -z of the torso frame
-inline constexpr double kUpperArmRadius = 0.025;    // m, capsule shoulder -> elbow
-inline constexpr double kForearmRadius = 0.03;      // m, capsule elbow -> hand tip
+inline constexpr double kArmGravity = 9.81;       // m/s^2, along -z of the torso frame
+inline constexpr double kUpperArmRadius = 0.025;  // m, capsule shoulder -> elbow
+inline constexpr double kForearmRadius = 0.03;    // m, capsule elbow -> hand tip
 
 /// Joint limits of one arm in radians, lo[j] < hi[j]. O(1), thread-safe.
 struct ArmLimits {

@@ -13,7 +13,7 @@ struct PlanarFeasibility {
   double lo[2] = {0, 0};
   double hi[2] = {0, 0};
   std::vector<double> box_x0, box_x1, box_y0, box_y1;  // closed boxes
-  std::vector<double> disc_x, disc_y, disc_r2;        // closed discs
+  std::vector<double> disc_x, disc_y, disc_r2;         // closed discs
 
   /// True (per lane) where (x, y) is inside the bounds and outside every obstacle.
   template <class T>

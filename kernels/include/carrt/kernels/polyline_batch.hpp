@@ -58,7 +58,9 @@ struct WorkPolylineCost {
 };
 
 namespace detail {
-inline double steps_for(double len, double max_step) { return std::fmax(1.0, std::ceil(len / max_step - 1e-9)); }
+inline double steps_for(double len, double max_step) {
+  return std::fmax(1.0, std::ceil(len / max_step - 1e-9));
+}
 }  // namespace detail
 
 /// Cost of one polyline pts[0..n) (x, y interleaved) with the given model; the
@@ -82,8 +84,8 @@ double polyline_cost(const Model& model, const double* pts, std::size_t n) {
 /// (BM_CeExtend/1 took 4 % less with the CE's two trailing pairs of 100
 /// samples scalar, docs/performance.md); the two forms agree to rounding.
 template <class Model>
-void polyline_costs_batch(const Model& model, const double* const* pts, std::size_t count, std::size_t n,
-                          double* out) {
+void polyline_costs_batch(const Model& model, const double* const* pts, std::size_t count,
+                          std::size_t n, double* out) {
   if (!simd::kGathersPay || count <= simd::kLanes / 2) {
     for (std::size_t l = 0; l < count; ++l) out[l] = polyline_cost(model, pts[l], n);
     return;
@@ -106,8 +108,9 @@ void polyline_costs_batch(const Model& model, const double* const* pts, std::siz
     }
     const Batch L = simd::load(len.data());
     const simd::Mask nonzero = L > 0.0;
-    const Batch c = model.segment(simd::load(ax.data()), simd::load(ay.data()), simd::load(bx.data()),
-                                  simd::load(by.data()), L, simd::load(steps.data()), max_k, nonzero);
+    const Batch c =
+        model.segment(simd::load(ax.data()), simd::load(ay.data()), simd::load(bx.data()),
+                      simd::load(by.data()), L, simd::load(steps.data()), max_k, nonzero);
     total = total + simd::select(nonzero, c, Batch(0.0));
   }
   alignas(64) std::array<double, kLanes> o{};

@@ -23,7 +23,9 @@ struct IntegralStepCost {
   const Grid2* map;
   double epsilon;
   template <class T>
-  T start(T x, T y) const { return bilinear(*map, x, y); }
+  T start(T x, T y) const {
+    return bilinear(*map, x, y);
+  }
   template <class T>
   T step(T& carry, T x1, T y1, double ds) const {
     const T c1 = bilinear(*map, x1, y1);
@@ -38,7 +40,9 @@ struct WorkStepCost {
   const Grid2* height;
   MechanicalWorkParams params;
   template <class T>
-  T start(T x, T y) const { return bilinear(*height, x, y); }
+  T start(T x, T y) const {
+    return bilinear(*height, x, y);
+  }
   template <class T>
   T step(T& carry, T x1, T y1, double ds) const {
     const T h1 = bilinear(*height, x1, y1);
@@ -71,7 +75,9 @@ void rollout_unicycle_batch(const UnicycleParams& p, double x0, double y0, const
     const double t = std::fmax(0.0, std::fmin(p.t_max, prim[l][2 * j + 1]));
     return static_cast<std::int64_t>(std::lround(t / p.dt));
   };
-  auto u_of = [&](std::size_t l, std::size_t j) { return std::fmax(-p.u_max, std::fmin(p.u_max, prim[l][2 * j])); };
+  auto u_of = [&](std::size_t l, std::size_t j) {
+    return std::fmax(-p.u_max, std::fmin(p.u_max, prim[l][2 * j]));
+  };
   std::int64_t max_total = 0, min_switch = kNever;
   for (std::size_t l = 0; l < kLanes; ++l) {
     if (l >= count) {
@@ -86,7 +92,8 @@ void rollout_unicycle_batch(const UnicycleParams& p, double x0, double y0, const
     max_total = std::max(max_total, n);
     prim_index[l] = 0;
     next_switch[l] = steps_of(l, 0);
-    while (next_switch[l] == 0 && prim_index[l] + 1 < m) next_switch[l] += steps_of(l, ++prim_index[l]);
+    while (next_switch[l] == 0 && prim_index[l] + 1 < m)
+      next_switch[l] += steps_of(l, ++prim_index[l]);
     if (prim_index[l] + 1 == m) next_switch[l] = kNever;  // in the last primitive: no more switches
     u_now[l] = u_of(l, prim_index[l]);
     min_switch = std::min(min_switch, next_switch[l]);
@@ -100,7 +107,8 @@ void rollout_unicycle_batch(const UnicycleParams& p, double x0, double y0, const
     if (k == min_switch) {  // some lanes enter their next primitive (m times per lane at most)
       min_switch = kNever;
       for (std::size_t l = 0; l < count; ++l) {
-        while (k == next_switch[l] && prim_index[l] + 1 < m) next_switch[l] += steps_of(l, ++prim_index[l]);
+        while (k == next_switch[l] && prim_index[l] + 1 < m)
+          next_switch[l] += steps_of(l, ++prim_index[l]);
         if (prim_index[l] + 1 == m) next_switch[l] = kNever;
         u_now[l] = u_of(l, prim_index[l]);
         min_switch = std::min(min_switch, next_switch[l]);

@@ -18,8 +18,8 @@ double line_integral_exact(const Grid2& map, const double a[2], const double b[2
 /// line_integral_exact for many segments at once, one segment per SIMD lane
 /// (lanes walk their own cells; a lane that is done is masked until the batch
 /// is done). out[i] = line_integral_exact(map, a_i, b_i) up to rounding.
-void line_integral_exact_batch(const Grid2& map, const double* ax, const double* ay, const double* bx,
-                               const double* by, std::size_t n, double* out);
+void line_integral_exact_batch(const Grid2& map, const double* ax, const double* ay,
+                               const double* bx, const double* by, std::size_t n, double* out);
 
 /// Reference line integral by the composite midpoint rule with n equal steps
 /// (used by tests and benchmarks, not by the planners).
@@ -28,14 +28,14 @@ double line_integral_midpoint(const Grid2& map, const double a[2], const double 
 
 /// Parameters of the mechanical-work criterion (paper eqs. 6-8).
 struct MechanicalWorkParams {
-  double mass = 9.0;      // kg
-  double mu = 0.001;      // rolling friction coefficient
-  double rho = 1.22;      // fluid density, kg/m^3
-  double area = 0.087;    // frontal area, m^2
-  double cd = 0.05;       // drag coefficient
-  double speed = 2.0;     // m/s
-  double epsilon = 0.01;  // length regulariser, cost per metre
-  double max_step = 0.01; // the cost is defined as the limit of steps at most this long
+  double mass = 9.0;       // kg
+  double mu = 0.001;       // rolling friction coefficient
+  double rho = 1.22;       // fluid density, kg/m^3
+  double area = 0.087;     // frontal area, m^2
+  double cd = 0.05;        // drag coefficient
+  double speed = 2.0;      // m/s
+  double epsilon = 0.01;   // length regulariser, cost per metre
+  double max_step = 0.01;  // the cost is defined as the limit of steps at most this long
   static constexpr double kGravity = 9.81;
   double drag_force() const { return 0.5 * rho * area * cd * speed * speed; }
 };

@@ -45,7 +45,9 @@ inline void sincos(double a, double& s, double& c) {
 }
 
 // ---- batch overloads ----
-inline Batch select(const Mask& m, const Batch& a, const Batch& b) { return xsimd::select(m, a, b); }
+inline Batch select(const Mask& m, const Batch& a, const Batch& b) {
+  return xsimd::select(m, a, b);
+}
 inline Batch vmin(const Batch& a, const Batch& b) { return xsimd::min(a, b); }
 inline Batch vmax(const Batch& a, const Batch& b) { return xsimd::max(a, b); }
 inline Batch vfloor(const Batch& a) { return xsimd::floor(a); }
@@ -59,9 +61,12 @@ inline Index to_index(const Batch& a) { return xsimd::to_int(a); }
 /// form, all lanes on: GCC 12 warns that the plain one reads an undefined source).
 inline Batch gather(const double* p, const Index& i) {
 #if XSIMD_WITH_AVX512F
-  if constexpr (kLanes == 8) return Batch(_mm512_mask_i64gather_pd(_mm512_setzero_pd(), 0xFF, i, p, sizeof(double)));
+  if constexpr (kLanes == 8)
+    return Batch(_mm512_mask_i64gather_pd(_mm512_setzero_pd(), 0xFF, i, p, sizeof(double)));
 #elif XSIMD_WITH_AVX2
-  if constexpr (kLanes == 4) return Batch(_mm256_mask_i64gather_pd(_mm256_setzero_pd(), p, i, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), sizeof(double)));
+  if constexpr (kLanes == 4)
+    return Batch(_mm256_mask_i64gather_pd(
+        _mm256_setzero_pd(), p, i, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), sizeof(double)));
 #endif
   return Batch::gather(p, i);
 }
@@ -70,15 +75,18 @@ inline Batch gather(const double* p, const Index& i) {
 inline void gather_pair(const std::uint64_t* p, const Index& i, Batch& lo, Batch& hi) {
 #if XSIMD_WITH_AVX512F
   if constexpr (kLanes == 8) {
-    const __m512i w = _mm512_mask_i64gather_epi64(_mm512_setzero_si512(), 0xFF, i, p, sizeof(std::uint64_t));
+    const __m512i w =
+        _mm512_mask_i64gather_epi64(_mm512_setzero_si512(), 0xFF, i, p, sizeof(std::uint64_t));
     lo = Batch(_mm512_cvtps_pd(_mm256_castsi256_ps(_mm512_cvtepi64_epi32(w))));
-    hi = Batch(_mm512_cvtps_pd(_mm256_castsi256_ps(_mm512_cvtepi64_epi32(_mm512_srli_epi64(w, 32)))));
+    hi = Batch(
+        _mm512_cvtps_pd(_mm256_castsi256_ps(_mm512_cvtepi64_epi32(_mm512_srli_epi64(w, 32)))));
     return;
   }
 #elif XSIMD_WITH_AVX2
   if constexpr (kLanes == 4) {
-    const __m256i w = _mm256_mask_i64gather_epi64(_mm256_setzero_si256(), reinterpret_cast<const long long*>(p), i,
-                                                  _mm256_set1_epi64x(-1), sizeof(std::uint64_t));
+    const __m256i w =
+        _mm256_mask_i64gather_epi64(_mm256_setzero_si256(), reinterpret_cast<const long long*>(p),
+                                    i, _mm256_set1_epi64x(-1), sizeof(std::uint64_t));
     const __m256i split = _mm256_permutevar8x32_epi32(w, _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7));
     lo = Batch(_mm256_cvtps_pd(_mm_castsi128_ps(_mm256_castsi256_si128(split))));
     hi = Batch(_mm256_cvtps_pd(_mm_castsi128_ps(_mm256_extracti128_si256(split, 1))));

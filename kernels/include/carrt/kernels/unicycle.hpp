@@ -8,8 +8,8 @@
 namespace carrt::kernels {
 
 struct UnicycleParams {
-  double speed = 2.0;  // constant translational speed v, m/s
-  double dt = 0.01;    // integration step, s
+  double speed = 2.0;                 // constant translational speed v, m/s
+  double dt = 0.01;                   // integration step, s
   double u_max = 1.5707963267948966;  // bound on |angular velocity|, rad/s
   double t_max = 1e9;                 // bound on one primitive's duration, s
 };

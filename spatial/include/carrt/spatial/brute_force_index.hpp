@@ -12,7 +12,8 @@ namespace carrt::spatial {
 
 /// Brute-force index over the arena points `points[id]` for the ids inserted
 /// so far; every query scans all of them. Points must not move once inserted.
-/// Threading: not thread-safe (queries share a scratch buffer); one writer and no concurrent readers.
+/// Threading: not thread-safe (queries share a scratch buffer); one writer and no concurrent
+/// readers.
 template <int D>
 class BruteForceIndex {
  public:
@@ -46,8 +47,8 @@ class BruteForceIndex {
   void knn(const double* q, std::size_t k, std::vector<std::uint32_t>& out) const {
     fill_all(q);
     k = std::min(k, matches_.size());
-    std::partial_sort(matches_.begin(), matches_.begin() + static_cast<std::ptrdiff_t>(k), matches_.end(),
-                      detail::closer);
+    std::partial_sort(matches_.begin(), matches_.begin() + static_cast<std::ptrdiff_t>(k),
+                      matches_.end(), detail::closer);
     matches_.resize(k);
     detail::emit_sorted(matches_, out);
   }
@@ -66,7 +67,8 @@ class BruteForceIndex {
  private:
   void fill_all(const double* q) const {
     matches_.clear();
-    for (const std::uint32_t id : ids_) matches_.emplace_back(id, detail::squared_distance<D>(q, (*points_)[id]));
+    for (const std::uint32_t id : ids_)
+      matches_.emplace_back(id, detail::squared_distance<D>(q, (*points_)[id]));
   }
 
   const std::vector<Point>* points_;

@@ -15,7 +15,8 @@ namespace carrt::spatial {
 /// arena points `points[id]` for the ids inserted so far. An insert merges
 /// trees like a binary counter (O(log^2 n) amortised); a query visits every
 /// non-empty tree. Points must not move once inserted (the arena only appends).
-/// Threading: not thread-safe (queries share scratch buffers); one writer and no concurrent readers.
+/// Threading: not thread-safe (queries share scratch buffers); one writer and no concurrent
+/// readers.
 template <int D>
 class DynamicIndex {
  public:

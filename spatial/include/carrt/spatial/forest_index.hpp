@@ -83,12 +83,15 @@ class ForestIndex {
   }
 
   /// All ids within Euclidean distance r (strictly), ordered by (distance, id).
-  void radius(const double* q, double r, std::vector<std::uint32_t>& out) const { radius(q, r, out, matches_); }
+  void radius(const double* q, double r, std::vector<std::uint32_t>& out) const {
+    radius(q, r, out, matches_);
+  }
 
   /// As radius() above with a caller-owned scratch buffer, so concurrent
   /// queries (no concurrent insert) are safe. On return scratch[i] holds
   /// (out[i], its squared distance), so a caller can keep the distances.
-  void radius(const double* q, double r, std::vector<std::uint32_t>& out, std::vector<detail::Match>& scratch) const {
+  void radius(const double* q, double r, std::vector<std::uint32_t>& out,
+              std::vector<detail::Match>& scratch) const {
     scratch.clear();
     detail::RadiusResult rs;
     rs.r2 = r * r;
@@ -110,18 +113,23 @@ class ForestIndex {
 
   /// One static tree; heap-allocated so the tree's reference to `view` stays valid.
   struct Block {
-    Block(const std::vector<Point>& points, const std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t n)
-        : count(n), view{&points, &ids, begin, &count}, tree(D, view, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {}
+    Block(const std::vector<Point>& points, const std::vector<std::uint32_t>& ids,
+          std::size_t begin, std::size_t n)
+        : count(n),
+          view{&points, &ids, begin, &count},
+          tree(D, view, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {}
     std::size_t count;
     View view;
     Tree tree;
   };
 
-  double distance2(const double* q, std::size_t pos) const { return detail::squared_distance<D>(q, (*points_)[ids_[pos]]); }
+  double distance2(const double* q, std::size_t pos) const {
+    return detail::squared_distance<D>(q, (*points_)[ids_[pos]]);
+  }
 
   const std::vector<Point>* points_;
   std::vector<std::uint32_t> ids_;
-  std::size_t covered_ = 0;  // ids_[0, covered_) are in blocks_
+  std::size_t covered_ = 0;                     // ids_[0, covered_) are in blocks_
   std::vector<std::unique_ptr<Block>> blocks_;  // by position, so by non-increasing size
   mutable std::vector<detail::Match> matches_;
   mutable detail::KnnResult knn_;

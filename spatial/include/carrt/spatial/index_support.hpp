@@ -97,7 +97,9 @@ struct ArenaL2 {
   [[gnu::always_inline]] double evalMetric(const double* q, std::size_t pos, std::size_t) const {
     return squared_distance<D>(q, view.point(pos));
   }
-  [[gnu::always_inline]] double accum_dist(double a, double b, std::size_t) const { return (a - b) * (a - b); }
+  [[gnu::always_inline]] double accum_dist(double a, double b, std::size_t) const {
+    return (a - b) * (a - b);
+  }
 };
 
 /// nanoflann result sets that add a block's offset to the tree-local
@@ -127,7 +129,9 @@ struct KnnResult {
   std::size_t offset = 0;
   std::size_t k = 0;
   std::vector<Match> best;  // (position, squared distance)
-  double worstDist() const { return best.size() < k ? std::numeric_limits<double>::infinity() : best.back().second; }
+  double worstDist() const {
+    return best.size() < k ? std::numeric_limits<double>::infinity() : best.back().second;
+  }
   bool full() const { return best.size() == k; }
   bool addPoint(double d2, std::size_t pos) {
     if (!(d2 < worstDist())) return true;

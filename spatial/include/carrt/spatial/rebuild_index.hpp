@@ -19,7 +19,8 @@ namespace carrt::spatial {
 /// points that every query scans, which at n = 1e5 in the plane costs more
 /// than the tree (bench/kdtree_bench.cc; ForestIndex bounds the tail instead).
 /// Points must not move once inserted.
-/// Threading: not thread-safe (queries share a scratch buffer); one writer and no concurrent readers.
+/// Threading: not thread-safe (queries share a scratch buffer); one writer and no concurrent
+/// readers.
 template <int D, std::size_t MinTail = 64, std::size_t TailDivisor = 16>
 class RebuildIndex {
   static_assert(TailDivisor > 0);
@@ -27,10 +28,12 @@ class RebuildIndex {
  public:
   using Point = std::array<double, D>;
 
-  explicit RebuildIndex(const std::vector<Point>& points) : points_(&points), view_{&points, &ids_, 0, &built_} {
+  explicit RebuildIndex(const std::vector<Point>& points)
+      : points_(&points), view_{&points, &ids_, 0, &built_} {
     tree_ = std::make_unique<Tree>(
         D, view_,
-        nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize, nanoflann::KDTreeSingleIndexAdaptorFlags::SkipInitialBuildIndex));
+        nanoflann::KDTreeSingleIndexAdaptorParams(
+            kLeafSize, nanoflann::KDTreeSingleIndexAdaptorFlags::SkipInitialBuildIndex));
   }
   RebuildIndex(const RebuildIndex&) = delete;  // the tree holds a reference to view_
   RebuildIndex& operator=(const RebuildIndex&) = delete;
@@ -93,7 +96,9 @@ class RebuildIndex {
   using View = detail::ArenaView<D>;
   using Tree = nanoflann::KDTreeSingleIndexAdaptor<detail::ArenaL2<D>, View, D>;
 
-  double distance2(const double* q, std::size_t pos) const { return detail::squared_distance<D>(q, (*points_)[ids_[pos]]); }
+  double distance2(const double* q, std::size_t pos) const {
+    return detail::squared_distance<D>(q, (*points_)[ids_[pos]]);
+  }
 
   const std::vector<Point>* points_;
   std::vector<std::uint32_t> ids_;

@@ -1,0 +1,30 @@
+# Fails when a C++ source under the project's code directories differs from
+# what clang-format makes of it with the root .clang-format.
+#   cmake -DCLANG_FORMAT=... -DSOURCE_DIR=... -P format_check.cmake
+foreach(var CLANG_FORMAT SOURCE_DIR)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "format_check.cmake: -D${var}=... is required")
+  endif()
+endforeach()
+
+set(files)
+foreach(dir engine kernels spatial tools bench tests examples)
+  file(GLOB_RECURSE found "${SOURCE_DIR}/${dir}/*.cc" "${SOURCE_DIR}/${dir}/*.hpp" "${SOURCE_DIR}/${dir}/*.h")
+  list(APPEND files ${found})
+endforeach()
+list(SORT files)
+set(bad)
+foreach(f IN LISTS files)
+  execute_process(COMMAND "${CLANG_FORMAT}" --dry-run -Werror "${f}"
+                  RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+  if(NOT rc EQUAL 0)
+    file(RELATIVE_PATH rel "${SOURCE_DIR}" "${f}")
+    list(APPEND bad "${rel}")
+  endif()
+endforeach()
+list(LENGTH files n)
+if(bad)
+  list(JOIN bad "\n  " shown)
+  message(FATAL_ERROR "not clang-format clean (fix with clang-format -i):\n  ${shown}")
+endif()
+message(STATUS "${n} files clang-format clean")
