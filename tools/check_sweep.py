@@ -6,7 +6,8 @@ independent checker (tools/check_result.py).
       --seeds 7 8 --threads 1 2 --budgets 0.03 0.4
 
 Runs `carrt plan` for each scenario x planner x thread count x seed x budget
-(carrt-m only on planar scenarios: it needs a unicycle), one solve at a time,
+(carrt-m only on planar scenarios, not on those whose space is "nao_arms":
+it needs a unicycle), one solve at a time,
 and fails when a solve exits non-zero or its result does not pass the checker:
 a valid path from start to goal whose recomputed cost agrees with the reported
 one within 1 %, an honest anytime trace, or an empty path when unsolved.
@@ -21,11 +22,10 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from render import is_arm_scenario  # noqa: E402  (space.type "nao_arms"; no matplotlib needed)
+
 PLANNERS = ["rrt", "rrtstar", "carrt-w", "carrt-m", "scerrt", "tcerrt"]
-
-
-def is_arm(scenario):
-    return os.path.basename(scenario).startswith("p3-")
 
 
 def main():
@@ -46,7 +46,7 @@ def main():
         out = os.path.join(tmp, "result.json")
         for scen, planner, threads, seed, budget in itertools.product(
                 a.scenarios, a.planners, a.threads, a.seeds, a.budgets):
-            if planner == "carrt-m" and is_arm(scen):
+            if planner == "carrt-m" and is_arm_scenario(scen):
                 continue
             what = f"{os.path.relpath(scen, ROOT)} {planner} threads {threads} seed {seed} budget {budget} s"
             solves += 1

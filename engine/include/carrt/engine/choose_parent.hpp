@@ -6,14 +6,6 @@
 
 namespace carrt {
 
-/// The index of the first candidate in (total, position) order that is free,
-/// or cand.size() if none is. cand[i].valid is -1 (unknown: check(i) decides,
-/// and the answer is stored), 0 (colliding) or 1 (free). The cheapest candidate
-/// is almost always free, so minima are picked one at a time (O(n) each, strict
-/// < keeping the lowest position among equal totals) and the candidates are
-/// sorted into `order` only after `picks` of them collided. Either way check()
-/// is called on the same candidates in the same order as in a walk of the
-/// stable sort by total, so the answer and the collision checks are the same.
 /// `order` = the positions of `cand` sorted by total, ties by position (the
 /// order of a stable sort, without its heap buffer).
 template <class C>
@@ -25,6 +17,14 @@ void sort_by_total(const std::vector<C>& cand, std::vector<std::size_t>& order) 
   });
 }
 
+/// The index of the first candidate in (total, position) order that is free,
+/// or cand.size() if none is. cand[i].valid is -1 (unknown: check(i) decides,
+/// and the answer is stored), 0 (colliding) or 1 (free). The cheapest candidate
+/// is almost always free, so minima are picked one at a time (O(n) each, strict
+/// < keeping the lowest position among equal totals) and the candidates are
+/// sorted into `order` only after `picks` of them collided. Either way check()
+/// is called on the same candidates in the same order as in a walk of the
+/// stable sort by total, so the answer and the collision checks are the same.
 template <class C, class Check>
 std::size_t first_free_by_total(std::vector<C>& cand, std::vector<std::size_t>& order, int picks,
                                 Check&& check) {
