@@ -27,6 +27,7 @@ carrt_add_test(reference_test reference_test.cc)
 carrt_add_test(ce_sampling_test ce_sampling_test.cc)
 carrt_add_test(arm_test arm_test.cc)
 carrt_add_test(parallel_test parallel_test.cc)
+carrt_add_test(polish_test polish_test.cc)
 
 # The CLI's result file, held against the independent standard-library checker.
 find_package(Python3 COMPONENTS Interpreter)

@@ -355,6 +355,50 @@ TEST_F(BenchRun, RealPlannersIterationBoundedAgreeAcrossWorkers) {
   EXPECT_GT(cache["p1o-s2"]["c_ref"].get<double>(), 10.0);
 }
 
+TEST_F(BenchRun, PolishLabelsRunOneSolvePerDeadline) {
+  json j = tiny_suite();
+  j["planners"] = {"rrtstar", "rrtstar+polish"};
+  j["seeds"] = 1;
+  j["deadlines"] = {1000.0, 2000.0};  // never reached: the iteration limit ends growth
+  j["max_iterations"] = 300;
+  j["settings"] = {{"rrtstar+polish", {{"polish_rounds", 2}}}};
+  const auto suite = carrt::bench::parse_suite(j, ".");
+  EXPECT_EQ(carrt::bench::planner_settings(suite, "rrtstar+polish").polish,
+            carrt::bench::kDefaultPolishShare);
+  EXPECT_EQ(carrt::bench::planner_settings(suite, "rrtstar").polish, 0.0);
+  ASSERT_TRUE(carrt::bench::run_suite(suite, options("p", 1), {}).complete);
+  const auto journal = carrt::bench::read_journal(dir_ / "p" / "journal.jsonl");
+  ASSERT_EQ(journal.jobs.size(), 2u);
+  const JobOutput& plain =
+      journal.jobs[0].key.planner == "rrtstar" ? journal.jobs[0] : journal.jobs[1];
+  const JobOutput& polished = &plain == &journal.jobs[0] ? journal.jobs[1] : journal.jobs[0];
+  ASSERT_EQ(polished.key.planner, "rrtstar+polish");
+  EXPECT_EQ(polished.settings.at("polish"), "0.2");
+  ASSERT_EQ(polished.rows.size(), 2u);
+  for (const auto& row : polished.rows) {
+    // Each deadline's own solve: the same 300 iterations, polished below the tree's best.
+    EXPECT_EQ(row.iterations, 300u);
+    EXPECT_TRUE(row.solved);
+    EXPECT_LT(row.cost, plain.rows.back().cost);
+  }
+  EXPECT_EQ(polished.rows[0].cost, polished.rows[1].cost);  // iteration-limited: reproducible
+  EXPECT_TRUE(polished.path_valid);
+  EXPECT_EQ(polished.cost, polished.rows.back().cost);
+}
+
+TEST(BenchSuite, PolishNeedsAPolishLabel) {
+  json j = tiny_suite();
+  j["settings"] = {{"rrtstar", {{"polish", 0.3}}}};
+  const std::string m = expect_input_error(j);
+  EXPECT_NE(m.find("settings.rrtstar.polish"), std::string::npos) << m;
+  EXPECT_NE(m.find("+polish"), std::string::npos) << m;
+  EXPECT_THROW(carrt::bench::parse_carrt_label("foo+polish"), carrt::InputError);
+  EXPECT_THROW(carrt::bench::parse_carrt_label("+polish"), carrt::InputError);
+  EXPECT_TRUE(carrt::bench::parse_carrt_label("carrt-m+polish").polish);
+  EXPECT_EQ(carrt::bench::parse_carrt_label("carrt-m+polish").kind, carrt::PlannerKind::CarrtM);
+  EXPECT_FALSE(carrt::bench::parse_carrt_label("carrt-m").polish);
+}
+
 TEST_F(BenchRun, ArmScenariosRunWithAnUnknownReference) {
   // P3 (Fig. 14): joint-space scenarios run like plane ones; without a suite c_ref
   // the gap columns stay empty, with one they are filled.

@@ -455,6 +455,15 @@ TEST_F(CliErrors, TooFewCeSamples) {
 TEST_F(CliErrors, CeThresholdNotAboveRange) {
   expect_error(plan(base_scenario(), flat_csv, "--range 2 --ce-threshold 1"), {"'ce_threshold'"});
 }
+TEST_F(CliErrors, PolishShareOfOne) {
+  expect_error(plan(base_scenario(), flat_csv, "--polish 1"), {"'polish'", "[0, 1)"});
+}
+TEST_F(CliErrors, PolishOnAnArmScenario) {
+  const RunResult r = run("plan " + quoted(std::string(CARRT_SCENARIO_DIR) + "/p3-toy-1arm.json") +
+                          " --iterations 10 --polish 0.2");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("'polish' needs a 2-D scenario"), std::string::npos) << r.output;
+}
 TEST_F(CliErrors, GoalBiasOne) {
   expect_error(plan(base_scenario(), flat_csv, "--goal-bias 1"), {"'goal_bias'"});
 }

@@ -80,14 +80,21 @@ struct SettingField {
   }
 
 const std::vector<SettingField>& setting_fields() {
-  static const std::vector<SettingField> fields = {
-      CARRT_REAL_FIELD(range),           CARRT_REAL_FIELD(rewire_factor),
-      CARRT_REAL_FIELD(goal_bias),       CARRT_REAL_FIELD(ce_threshold),
-      CARRT_UINT_FIELD(ce_primitives),   CARRT_REAL_FIELD(ce_elite_near),
-      CARRT_REAL_FIELD(ce_elite),        CARRT_UINT_FIELD(ce_samples),
-      CARRT_UINT_FIELD(ce_iterations),   CARRT_REAL_FIELD(ce_init_sigma),
-      CARRT_REAL_FIELD(ce_min_sigma),    CARRT_REAL_FIELD(u_max),
-      CARRT_REAL_FIELD(ce_heading_sigma)};
+  static const std::vector<SettingField> fields = {CARRT_REAL_FIELD(range),
+                                                   CARRT_REAL_FIELD(rewire_factor),
+                                                   CARRT_REAL_FIELD(goal_bias),
+                                                   CARRT_REAL_FIELD(ce_threshold),
+                                                   CARRT_UINT_FIELD(ce_primitives),
+                                                   CARRT_REAL_FIELD(ce_elite_near),
+                                                   CARRT_REAL_FIELD(ce_elite),
+                                                   CARRT_UINT_FIELD(ce_samples),
+                                                   CARRT_UINT_FIELD(ce_iterations),
+                                                   CARRT_REAL_FIELD(ce_init_sigma),
+                                                   CARRT_REAL_FIELD(ce_min_sigma),
+                                                   CARRT_REAL_FIELD(u_max),
+                                                   CARRT_REAL_FIELD(ce_heading_sigma),
+                                                   CARRT_REAL_FIELD(polish),
+                                                   CARRT_UINT_FIELD(polish_rounds)};
   return fields;
 }
 #undef CARRT_REAL_FIELD
@@ -291,11 +298,31 @@ Suite load_suite(const fs::path& file) {
   }
 }
 
+CarrtLabel parse_carrt_label(const std::string& label) {
+  static const std::string kPolish = "+polish";
+  if (label.size() > kPolish.size() &&
+      label.compare(label.size() - kPolish.size(), kPolish.size(), kPolish) == 0)
+    return {parse_planner_kind(label.substr(0, label.size() - kPolish.size())), true};
+  return {parse_planner_kind(label), false};
+}
+
 PlannerSettings planner_settings(const Suite& suite, const std::string& planner) {
   PlannerSettings s;
   if (suite.settings.contains("*")) apply_block(suite.settings["*"], "settings.*", s);
   if (suite.settings.contains(planner))
     apply_block(suite.settings[planner], "settings." + planner, s);
+  // A polished solve is one solve per deadline (its polish comes at the end of
+  // its own budget), so only the "+polish" labels may polish; they default to
+  // a fifth of each budget.
+  bool polished = false;
+  try {
+    polished = parse_carrt_label(planner).polish;
+  } catch (const InputError&) {  // another backend's planner: its settings are its own
+  }
+  if (polished && s.polish == 0) s.polish = kDefaultPolishShare;
+  if (!polished && s.polish > 0)
+    fail("settings." + planner + ".polish",
+         "polishes only under a planner label '<planner>+polish' (one solve per deadline)");
   s.time_limit_s = suite.deadlines.empty() ? 1.0 : suite.deadlines.back();
   s.checkpoints_s = suite.deadlines;
   s.threads = suite.threads_per_job;
@@ -400,35 +427,60 @@ double path_length(const std::vector<std::vector<double>>& path) {
 }
 }  // namespace
 
+namespace {
+/// Stops the bench on a reported path that is invalid or whose cost is not the
+/// independent sum of check_path: the planner's costs are exact, so a
+/// disagreement beyond rounding is a bug worth stopping for.
+void verify_result(const PreparedScenario& s, const JobKey& key, const PlanResult& r) {
+  if (!r.solved) return;
+  const PathCheck check = check_path(s.scenario, r.path);
+  if (!check.valid || std::abs(check.cost - r.cost) > 1e-6 * std::max(1.0, r.cost))
+    throw std::runtime_error(
+        "job " + key.str() + ": the reported path does not check (" +
+        (check.valid ? "cost " + std::to_string(check.cost) + " vs " + std::to_string(r.cost)
+                     : check.problem) +
+        ")");
+}
+}  // namespace
+
 JobOutput run_carrt_job(const PreparedScenario& s, const Suite& suite, const JobKey& key) {
-  const PlannerKind kind = parse_planner_kind(key.planner);
+  const PlannerKind kind = parse_carrt_label(key.planner).kind;
   PlannerSettings ps = planner_settings(suite, key.planner);
   ps.seed = key.seed;
-  const PlanResult r = plan(s.scenario, kind, ps);
   JobOutput o;
   o.key = key;
-  for (const auto& c : r.checkpoints)
-    o.rows.push_back({c.at, c.t, c.solved, c.solved ? c.cost : kInf, c.iterations, c.vertices_t,
-                      c.vertices_te, c.ce_extensions, c.long_extensions});
+  PlanResult r;
+  if (ps.polish > 0) {
+    // One solve per deadline, each polished at the end of its own budget; a row
+    // holds that solve's final state.
+    const std::vector<double> deadlines = ps.checkpoints_s;
+    ps.checkpoints_s.clear();
+    for (const double d : deadlines) {
+      ps.time_limit_s = d;
+      r = plan(s.scenario, kind, ps);
+      verify_result(s, key, r);
+      o.rows.push_back({d, r.stats.time_s, r.solved, r.solved ? r.cost : kInf, r.stats.iterations,
+                        r.stats.vertices_t, r.stats.vertices_te, r.stats.ce_extensions,
+                        r.stats.long_extensions});
+    }
+  } else {
+    r = plan(s.scenario, kind, ps);
+    for (const auto& c : r.checkpoints)
+      o.rows.push_back({c.at, c.t, c.solved, c.solved ? c.cost : kInf, c.iterations, c.vertices_t,
+                        c.vertices_te, c.ce_extensions, c.long_extensions});
+  }
   o.trace = r.trace;
   o.solved = r.solved;
   o.iterations = r.stats.iterations;
   o.vertices_te = r.stats.vertices_te;
   o.time_s = r.stats.time_s;
   if (r.solved) {
-    const PathCheck check = check_path(s.scenario, r.path);
-    o.path_valid = check.valid;
-    // The planner's cost (the one its trace and checkpoints hold), verified below
+    // The planner's cost (the one its trace and checkpoints hold), verified
     // against the independent sum of check_path.
-    o.cost = check.valid ? r.cost : kInf;
+    verify_result(s, key, r);
+    o.path_valid = true;
+    o.cost = r.cost;
     o.path_length = path_length(r.path);
-    // The planner's cost is exact; a disagreement beyond rounding is a bug worth stopping for.
-    if (!check.valid || std::abs(check.cost - r.cost) > 1e-6 * std::max(1.0, r.cost))
-      throw std::runtime_error(
-          "job " + key.str() + ": the reported path does not check (" +
-          (check.valid ? "cost " + std::to_string(check.cost) + " vs " + std::to_string(r.cost)
-                       : check.problem) +
-          ")");
   }
   for (const auto& f : setting_fields()) o.settings[f.name] = fmt(f.get(ps));
   o.settings["planner"] = key.planner;
@@ -955,7 +1007,7 @@ std::map<std::string, JobFn> job_functions(const Suite& suite,
       if (std::find(b.planners.begin(), b.planners.end(), p) != b.planners.end()) fn_of[p] = b.run;
     if (fn_of.count(p)) continue;
     try {
-      parse_planner_kind(p);
+      parse_carrt_label(p);
     } catch (const InputError& e) {
       std::string hint;
       if (p.rfind("ompl-", 0) == 0)
@@ -1173,7 +1225,7 @@ Suite suite_from_cli(const CliOptions& o, const std::vector<Backend>& backends) 
       for (const auto& b : backends)
         known = known || std::find(b.planners.begin(), b.planners.end(), p) != b.planners.end();
       try {
-        parse_planner_kind(p);
+        parse_carrt_label(p);
         known = true;
       } catch (const InputError&) {
       }

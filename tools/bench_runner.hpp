@@ -132,15 +132,27 @@ struct Backend {
 };
 
 /// The carrt planners: any name parse_planner_kind accepts (so planners added
-/// to it later work without changes here).
+/// to it later work without changes here), also as "<name>+polish".
 JobFn carrt_job_fn();
+/// A carrt planner label: a parse_planner_kind name, or that name followed by
+/// "+polish" (the planner with PlannerSettings::polish, a separate row set so
+/// one suite compares both). Throws InputError for anything else.
+struct CarrtLabel {
+  PlannerKind kind;
+  bool polish;
+};
+CarrtLabel parse_carrt_label(const std::string& label);
+/// The polish share of a "+polish" label whose settings do not set one.
+inline constexpr double kDefaultPolishShare = 0.2;
 /// PlannerSettings from the suite's overrides for `planner` (the "*" block, then
 /// the planner's own). Throws InputError naming "settings.<block>.<field>".
 PlannerSettings planner_settings(const Suite& suite, const std::string& planner);
 
 /// One carrt job: a solve with time_limit = the largest deadline and
 /// checkpoints_s = the deadlines, seed and threads from the suite; the final
-/// path is re-costed with check_path.
+/// path is re-costed with check_path. A "+polish" label runs one solve per
+/// deadline instead (each polishes at the end of its own budget), every path
+/// re-costed.
 JobOutput run_carrt_job(const PreparedScenario& s, const Suite& suite, const JobKey& key);
 
 /// Every job of the suite in key order. `names[i]` is the name of scenario i.

@@ -344,6 +344,13 @@ int main(int argc, char** argv) {
                    "does not depend on it)");
   plan->add_option("--max-vertices", po.settings.max_vertices,
                    "Cap on |V_e| (0: none); at the cap iterations only rewire existing vertices");
+  plan->add_option("--polish", po.settings.polish,
+                   "Share of the budget for refining the best path at the end, in [0, 1) (0: "
+                   "off; 2-D scenarios only)")
+      ->capture_default_str();
+  plan->add_option("--polish-rounds", po.settings.polish_rounds,
+                   "At most this many refinement rounds (with --polish)")
+      ->capture_default_str();
   plan->add_option("--out", po.out, "Write the result JSON here");
   plan->add_flag("--quiet", po.quiet, "Print nothing on success");
   plan->add_option(

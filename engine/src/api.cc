@@ -174,6 +174,10 @@ nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_n
   }
   if (r.stats.rewire_only_iterations > 0)
     j["stats"]["rewire_only_iterations"] = r.stats.rewire_only_iterations;
+  if (std::isfinite(r.stats.unpolished_cost)) {
+    j["stats"]["polish_s"] = r.stats.polish_s;
+    j["stats"]["unpolished_cost"] = r.stats.unpolished_cost;
+  }
   return j;
 }
 

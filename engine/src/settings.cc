@@ -62,6 +62,9 @@ void PlannerSettings::validate() const {
           "must be >= 0");
   require(max_vertices == 0 || max_vertices >= 2, "max_vertices", "must be 0 (unlimited) or >= 2");
   require(round_samples <= 4096, "round_samples", "must be <= 4096");
+  require(polish >= 0 && polish < 1, "polish",
+          "must be in [0, 1) (the share of the time budget for refining the best path)");
+  require(polish_rounds >= 1, "polish_rounds", "must be >= 1");
   for (std::size_t i = 0; i < checkpoints_s.size(); ++i)
     require(std::isfinite(checkpoints_s[i]) && checkpoints_s[i] > 0 &&
                 (i == 0 || checkpoints_s[i] > checkpoints_s[i - 1]),

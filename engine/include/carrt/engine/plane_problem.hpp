@@ -27,6 +27,8 @@ struct IntegralObjective : AdditiveCost {
       rank_map;  // map's ranking copy (make_integral_problem sets it)
   double epsilon = 0.01;
   double min_cost = 0.0;  // min of the map, for the heuristic
+  /// The map's finest grid spacing: the scale of the polish's moves.
+  double grid_spacing() const { return std::min(map->hx(), map->hy()); }
 
   Cost motion_cost(const Point2& a, const Point2& b) const {
     return {kernels::line_integral_exact(*map, a.data(), b.data()) +
@@ -74,6 +76,7 @@ struct MechanicalWorkObjective : AdditiveCost {
   std::shared_ptr<const kernels::RankGrid2>
       rank_height;  // height's ranking copy (make_work_problem sets it)
   kernels::MechanicalWorkParams params;
+  double grid_spacing() const { return std::min(height->hx(), height->hy()); }
 
   Cost motion_cost(const Point2& a, const Point2& b) const {
     return {kernels::mechanical_work_segment(*height, params, a.data(), b.data())};

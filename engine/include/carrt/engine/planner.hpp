@@ -21,6 +21,7 @@
 #include "carrt/engine/choose_parent.hpp"
 #include "carrt/engine/cost.hpp"
 #include "carrt/engine/errors.hpp"
+#include "carrt/engine/path_refine.hpp"
 #include "carrt/engine/profile.hpp"
 #include "carrt/engine/result.hpp"
 #include "carrt/engine/settings.hpp"
@@ -123,6 +124,8 @@ class Planner {
     s_.validate();
     if (kind_ == PlannerKind::CarrtM && !kHasUnicycle)
       throw InputError("planner 'carrt-m' needs a unicycle robot in the plane");
+    if (s_.polish > 0 && !kCanPolish)
+      throw InputError("planner setting 'polish' needs a 2-D scenario (it refines planar paths)");
     ce_ = make_ce_sampler<D>(kind_, s_, &problem_.lo[0], &problem_.hi[0]);  // SCERRT* / TCERRT*
     constexpr double d = D;
     const double zeta = std::pow(std::numbers::pi, d / 2) / std::tgamma(d / 2 + 1);
@@ -159,14 +162,19 @@ class Planner {
     publish_best();
     checkpoints_.clear();
     next_checkpoint_ = 0;
-    while (stats_.iterations < s_.max_iterations && !out_of_time()) {
-      if (parallel_) {
-        grow_round();
-        continue;
-      }
-      if (s_.trace) prof_.set_tracing(trace_this_iteration(stats_.iterations));
-      iterate(stats_.iterations, nullptr);
-      finish_iteration();
+    const Clock::time_point deadline = deadline_;
+    if (s_.polish > 0) {
+      // Growth's share of the budget; every deadline check inside it (rounds,
+      // CE_Extend, block builds) then aims at this earlier end.
+      deadline_ = t0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                            (1 - s_.polish) * std::min(s_.time_limit_s, 1e9)));
+      grow(false);
+      deadline_ = deadline;
+      if (best_goal_ == kNoVertex) grow(true);  // nothing to polish yet: use the rest
+      prof_.set_tracing(false);
+      polish_best();
+    } else {
+      grow(false);
     }
     prof_.set_tracing(false);
     record_checkpoints(kInf);  // the ones the solve did not reach: its final state
@@ -195,6 +203,9 @@ class Planner {
  private:
   using Clock = std::chrono::steady_clock;
   static constexpr bool kHasUnicycle = (requires { Problem::kHasUnicycle; }) && D == 2;
+  static constexpr bool kCanPolish = D == 2 && requires(const Problem& p) {
+    p.objective.grid_spacing();
+  };
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   static constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
   static constexpr std::size_t kNoIndex = std::numeric_limits<std::size_t>::max();
@@ -302,7 +313,7 @@ class Planner {
          ++next_checkpoint_) {
       const bool solved = best_goal_ != kNoVertex;
       checkpoints_.push_back({s_.checkpoints_s[next_checkpoint_], t, solved,
-                              solved ? best_cost_ : 0.0, stats_.iterations, vertices_t_,
+                              solved ? reported_cost() : 0.0, stats_.iterations, vertices_t_,
                               tree_.size(), stats_.ce_extensions, stats_.long_extensions});
     }
   }
@@ -1058,6 +1069,7 @@ class Planner {
   void publish_best() {
     if (!best_dirty_) return;
     best_dirty_ = false;
+    if (best_cost_ >= polish_cost_) return;  // an earlier solve's polished path is still better
     BestSolution b;
     b.cost = best_cost_;
     b.t = elapsed();
@@ -1419,6 +1431,58 @@ class Planner {
     return out;
   }
 
+  /// The growth loop, until the iteration limit, deadline_ or cancel(); with
+  /// `until_solved`, also once a goal path exists.
+  void grow(bool until_solved) {
+    while (stats_.iterations < s_.max_iterations && !out_of_time() &&
+           !(until_solved && best_goal_ != kNoVertex)) {
+      if (parallel_) {
+        grow_round();
+        continue;
+      }
+      if (s_.trace) prof_.set_tracing(trace_this_iteration(stats_.iterations));
+      iterate(stats_.iterations, nullptr);
+      finish_iteration();
+    }
+  }
+
+  // ---- Polish ----------------------------------------------------------------
+  /// Refines T_e's best goal path under the exact cost until the deadline or
+  /// polish_rounds rounds (PathRefiner). Every improvement is published as the
+  /// new best (snapshot board, trace, checkpoints); the trees are not changed.
+  void polish_best() {
+    if constexpr (kCanPolish) {
+      if (best_goal_ == kNoVertex || out_of_time()) return;
+      const auto began = Clock::now();
+      std::vector<State> pts;
+      for (auto v = best_goal_; v != kNoVertex; v = tree_.parent[v]) pts.push_back(tree_.pos[v]);
+      std::reverse(pts.begin(), pts.end());
+      stats_.unpolished_cost = std::min(stats_.unpolished_cost, best_cost_);
+      PathRefiner<Problem> refiner(problem_, std::move(pts), problem_.objective.grid_spacing(),
+                                   arena_);
+      const auto progress = [&] {
+        const double c = refiner.total();
+        if (c < reported_cost()) {
+          polish_cost_ = c;
+          polish_path_ = refiner.points();
+          BestSolution b;
+          b.cost = c;
+          b.t = elapsed();
+          b.iterations = stats_.iterations;
+          for (const auto& q : polish_path_) b.path.emplace_back(q.begin(), q.end());
+          trace_.push_back({b.t, b.iterations, b.cost});
+          board_.publish(std::move(b));
+        }
+        if (next_checkpoint_ < s_.checkpoints_s.size()) record_checkpoints(elapsed());
+      };
+      refiner.run(
+          static_cast<int>(s_.polish_rounds), [this] { return out_of_time(); }, progress);
+      stats_.polish_s += std::chrono::duration<double>(Clock::now() - began).count();
+    }
+  }
+  /// The cost readers see: the tree's best, or the polished path when cheaper.
+  double reported_cost() const { return std::min(best_cost_, polish_cost_); }
+
   // ---- Result ---------------------------------------------------------------
   PlanResult result() const {
     PlanResult r;
@@ -1441,7 +1505,11 @@ class Planner {
                                              own[0].end());
       }
     }
-    if (best_goal_ != kNoVertex) {
+    if (best_goal_ != kNoVertex && polish_cost_ < tree_.cost[best_goal_]) {
+      r.solved = true;
+      r.cost = polish_cost_;
+      for (const auto& q : polish_path_) r.path.emplace_back(q.begin(), q.end());
+    } else if (best_goal_ != kNoVertex) {
       r.solved = true;
       r.cost = tree_.cost[best_goal_];
       for (auto v = best_goal_; v != kNoVertex; v = tree_.parent[v])
@@ -1472,6 +1540,8 @@ class Planner {
   std::uint32_t best_goal_ = kNoVertex;
   double best_cost_ = kInf;
   bool best_dirty_ = false;
+  double polish_cost_ = kInf;       // the polished path's exact cost (kInf: none)
+  std::vector<State> polish_path_;  // cheaper than T_e's best when polish_cost_ is
   std::vector<TraceEntry> trace_;
   std::vector<Checkpoint> checkpoints_;
   std::size_t next_checkpoint_ = 0;

@@ -1,6 +1,7 @@
 #pragma once
 // What a solve returns: the best path, its exact cost, the anytime trace and statistics.
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,10 @@ struct SolveStats {
   double speculate_s = 0.0;  // parallel growth: wall time of the parallel speculation phases
   double commit_s = 0.0;  // parallel growth: wall time of the serial commits (Amdahl's serial part)
   double time_s = 0.0;    // wall-clock solve time, seconds
+  // Polish (PlannerSettings::polish > 0, once a path existed): its wall time and
+  // the tree's best cost before it (+inf when it did not run).
+  double polish_s = 0.0;
+  double unpolished_cost = std::numeric_limits<double>::infinity();
 };
 
 /// The state of a solve at one of PlannerSettings::checkpoints_s. A checkpoint the

@@ -52,6 +52,16 @@ struct PlannerSettings {
   // Parallel growth: samples speculated per round against the frozen trees
   // (0: adaptive, up to 16 per worker). Results do not depend on it (docs/parallel.md).
   unsigned round_samples = 0;
+  // Polish (2-D scenarios only, off by default: the paper's planners do not
+  // have it). With polish = f > 0 the trees grow for the first (1 - f) of the
+  // time budget, or past it until a first solution; then the best path is
+  // locally refined under the exact cost (the reference solver's refinement:
+  // shortcuts, subdivision, pattern search) until the deadline or
+  // polish_rounds rounds. The reported path is the better of the two; the
+  // trees do not change. An iteration-limited solve polishes after its last
+  // iteration, so with time to spare it stays deterministic.
+  double polish = 0.0;
+  unsigned polish_rounds = 50;
 
   // RRT* (OMPL names)
   double range = 1.0;          // rho: steering range / extension unit
