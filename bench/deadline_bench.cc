@@ -5,6 +5,9 @@
 // iteration is the whole sweep; the counters are the overshoot's p50 / p99 /
 // max in milliseconds (targets: p99 <= 1 ms, max <= 5 ms; docs/performance.md).
 // CARRT_DEADLINE_SOLVES (default 1000) scales the sweep (CTest's smoke run: 24).
+// BM_DeadlineOvershootPolished is the same sweep with polish = 0.2: the last
+// fifth of each budget refines the best path, whose stop checks must hold the
+// same targets.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -53,7 +56,7 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(i, v.size() - 1)];
 }
 
-void BM_DeadlineOvershoot(benchmark::State& state) {
+void overshoot_sweep(benchmark::State& state, double polish) {
   const auto threads = static_cast<unsigned>(state.range(0));
   const carrt::PlannerKind kinds[] = {carrt::PlannerKind::RrtStar, carrt::PlannerKind::CarrtW,
                                       carrt::PlannerKind::CarrtM};
@@ -71,6 +74,7 @@ void BM_DeadlineOvershoot(benchmark::State& state) {
       ps.time_limit_s = plan_budgets[i];
       ps.threads = threads;
       ps.seed = i + 1;
+      ps.polish = polish;
       const auto t0 = std::chrono::steady_clock::now();
       const carrt::PlanResult r = carrt::plan(s, kind, ps);
       const auto t1 = std::chrono::steady_clock::now();
@@ -92,7 +96,16 @@ void BM_DeadlineOvershoot(benchmark::State& state) {
   state.SetLabel("max: " + worst);
 }
 
+void BM_DeadlineOvershoot(benchmark::State& state) { overshoot_sweep(state, 0.0); }
+void BM_DeadlineOvershootPolished(benchmark::State& state) { overshoot_sweep(state, 0.2); }
+
 BENCHMARK(BM_DeadlineOvershoot)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK(BM_DeadlineOvershootPolished)
     ->ArgName("threads")
     ->Arg(1)
     ->Arg(2)

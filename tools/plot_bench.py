@@ -41,6 +41,15 @@ from bench_targets import num, quantile, read_csv  # noqa: E402  (standard libra
 COLOURS = {"rrt": "tab:orange", "rrtstar": "tab:red", "scerrt": "tab:blue", "tcerrt": "magenta",
            "carrt-m": "tab:green", "carrt-w": "black", "ompl-rrtstar": "tab:brown",
            "ompl-informed-rrtstar": "tab:pink", "ompl-bitstar": "tab:cyan", "ompl-trrt": "tab:olive"}
+POLISH = "+polish"
+GAP_FLOOR = 1e-6  # gaps at or below it (1e-4 %) are drawn there
+
+
+def style(planner):
+    """(colour, line style): a polished planner ('<name>+polish') is drawn dashed in its planner's colour."""
+    if planner.endswith(POLISH):
+        return COLOURS.get(planner[: -len(POLISH)]), "--"
+    return COLOURS.get(planner), "-"
 
 
 def read_rows(dirs):
@@ -93,8 +102,8 @@ def cost_figure(g, scenarios, out_dir):
                 full.append(2 * len(costs) > len(rs))
             if not ts:
                 continue
-            c = COLOURS.get(planner)
-            ax.errorbar(ts, mean, yerr=std, color=c, label=planner, capsize=2, lw=1.2)
+            c, ls = style(planner)
+            ax.errorbar(ts, mean, yerr=std, color=c, ls=ls, label=planner, capsize=2, lw=1.2)
             ax.scatter([t for t, f in zip(ts, full) if not f], [m for m, f in zip(mean, full) if not f],
                        facecolors="white", edgecolors=c, zorder=3, s=18)
         ref = next((num(r["c_ref"]) for p in g[sc].values() for rs in p.values() for r in rs), math.inf)
@@ -111,19 +120,23 @@ def cost_figure(g, scenarios, out_dir):
 
 
 def gap_series(g, sc):
-    """[(planner, deadlines, median, Q1, Q3)] of the gaps in percent, deadlines with a finite median only."""
+    """[(planner, deadlines, median, Q1, Q3)] of the gaps in percent, deadlines with a finite median only.
+
+    c_ref is an upper bound on the optimum, so a path may beat it (a gap <= 0, as
+    polished paths do): the log axis draws such gaps at GAP_FLOOR.
+    """
     series = []
     for planner in sorted(g[sc]):
         ts, med, q1, q3 = [], [], [], []
         for d in sorted(g[sc][planner]):
             gaps = sorted(num(r["gap"]) for r in g[sc][planner][d])
             m = quantile(gaps, 0.5)
-            if not math.isfinite(m) or m <= 0:
+            if not math.isfinite(m):
                 continue
             ts.append(d)
-            med.append(100 * m)
-            q1.append(100 * max(quantile(gaps, 0.25), 1e-6))
-            q3.append(100 * quantile(gaps, 0.75))
+            med.append(100 * max(m, GAP_FLOOR))
+            q1.append(100 * max(quantile(gaps, 0.25), GAP_FLOOR))
+            q3.append(100 * max(quantile(gaps, 0.75), GAP_FLOOR))
         if ts:
             series.append((planner, ts, med, q1, q3))
     return series
@@ -142,8 +155,8 @@ def gap_figure(g, scenarios, out_dir):
         finite = [v for _, _, med, _, q3 in series for v in med + q3 if math.isfinite(v)]
         top = 2 * max(finite) if finite else 1.0
         for planner, ts, med, q1, q3 in series:
-            c = COLOURS.get(planner)
-            ax.plot(ts, med, color=c, label=planner, lw=1.2)
+            c, ls = style(planner)
+            ax.plot(ts, med, color=c, ls=ls, label=planner, lw=1.2)
             ax.fill_between(ts, q1, [min(v, top) for v in q3], color=c, alpha=0.15)
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -151,7 +164,8 @@ def gap_figure(g, scenarios, out_dir):
         ax.set_xlabel("time [s]")
         ax.set_ylabel("gap to c_ref [%]")
     axes[0].legend(fontsize=7)
-    fig.suptitle("median gap to c_ref, interquartile range shaded (unsolved = +inf; such a band stops at the panel top)")
+    fig.suptitle("median gap to c_ref, interquartile range shaded (unsolved = +inf; such a band stops at the panel "
+                 "top; gaps <= 1e-4 %, i.e. at or below c_ref, are drawn at 1e-4 %)")
     fig.tight_layout()
     return save(fig, out_dir, "gap")
 
@@ -160,7 +174,8 @@ def tree_figures(g, scenarios, out_dir):
     fig7, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
     fig8, b = plt.subplots(1, 1, figsize=(6, 4))
     for sc in scenarios:
-        for planner in sorted(g[sc]):
+        # Tree statistics do not depend on the polish (it leaves the trees alone).
+        for planner in sorted(p for p in g[sc] if not p.endswith(POLISH)):
             its, share, vt, vte, times = [], [], [], [], []
             for d in sorted(g[sc][planner]):
                 rs = g[sc][planner][d]
