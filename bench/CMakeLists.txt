@@ -32,7 +32,7 @@ if(ompl_FOUND OR OMPL_FOUND)
     add_test(NAME carrt_ompl_smoke
              COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/ompl_smoke' && '$<TARGET_FILE:carrt_ompl>' bench \
 --no-progress --out '${CMAKE_CURRENT_BINARY_DIR}/ompl_smoke' --seeds 1 --deadlines 0.05,0.2 --jobs 2 \
---planners ompl-rrtstar,ompl-informed-rrtstar,ompl-trrt,carrt-w \
+--planners ompl-rrtstar,ompl-informed-rrtstar,ompl-trrt,ompl-rrtstar+polish,carrt-w \
 --scenarios '${PROJECT_SOURCE_DIR}/scenarios/shared/p1o-s2.json' '${PROJECT_SOURCE_DIR}/scenarios/toy-valley.json'")
     set_tests_properties(carrt_ompl_smoke PROPERTIES TIMEOUT 120)
     # ompl-bitstar is not in the CTests: OMPL 1.5.2's BIT* still segfaults in about

@@ -10,7 +10,11 @@
 // not OMPL's discretised one), and an OptimizationObjective whose motion cost is
 // carrt's exact edge cost and whose motionCostHeuristic is c_min * distance, the
 // planner's own admissible heuristic, so the informed planners can prune. Every
-// final path is re-costed with carrt::check_path.
+// final path is re-costed with carrt::check_path. "<planner>+polish" labels run
+// OMPL's planner for the first (1 - polish) of each deadline, or until its first
+// solution, then refine its path with carrt's PathRefiner until the deadline:
+// the same post-processing as carrt's "+polish" planners, so polished results
+// compare like for like (one solve per deadline, as there).
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -38,6 +42,7 @@
 #include "bench_mpi.hpp"
 #include "bench_runner.hpp"
 #include "carrt/engine/api.hpp"
+#include "carrt/engine/path_refine.hpp"
 #include "carrt/engine/plane_problem.hpp"
 
 namespace {
@@ -49,8 +54,10 @@ using carrt::bench::JobKey;
 using carrt::bench::JobOutput;
 using carrt::bench::kInf;
 
-const std::vector<std::string> kPlanners = {"ompl-rrtstar", "ompl-informed-rrtstar", "ompl-bitstar",
-                                            "ompl-trrt"};
+const std::vector<std::string> kPlanners = {"ompl-rrtstar",        "ompl-informed-rrtstar",
+                                            "ompl-bitstar",        "ompl-trrt",
+                                            "ompl-rrtstar+polish", "ompl-informed-rrtstar+polish",
+                                            "ompl-bitstar+polish", "ompl-trrt+polish"};
 
 Point2 point_of(const ob::State* s) {
   const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
@@ -204,9 +211,14 @@ std::uint64_t as_count(const std::function<std::string()>& f) {
   }
 }
 
+/// One OMPL solve of `planner` (an OMPL name) with rows at `deadlines` (the last
+/// is the budget). With polish_share f > 0 it ends at (1 - f) of the budget once
+/// a solution exists; `final_path` then receives the solution path.
 template <class P>
-JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario,
-                 const carrt::bench::Suite& suite, const JobKey& key) {
+JobOutput solve_ompl(const P& prob, const carrt::PlaneScenario& scenario,
+                     const carrt::bench::Suite& suite, const JobKey& key, const std::string& name,
+                     const std::vector<double>& deadlines, double polish_share,
+                     std::vector<Point2>* final_path) {
   const carrt::PlannerSettings cs = carrt::bench::planner_settings(suite, key.planner);
   auto space = std::make_shared<ob::RealVectorStateSpace>(2);
   ob::RealVectorBounds bounds(2);
@@ -230,8 +242,8 @@ JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario,
   // The carrt names of the shared parameters: range (rho), rewire_factor, goal_bias;
   // r-disc neighbourhoods like carrt's Theorem 3 radius (not k-nearest).
   ob::PlannerPtr planner;
-  if (key.planner == "ompl-rrtstar" || key.planner == "ompl-informed-rrtstar") {
-    std::shared_ptr<og::RRTstar> p = key.planner == "ompl-rrtstar"
+  if (name == "ompl-rrtstar" || name == "ompl-informed-rrtstar") {
+    std::shared_ptr<og::RRTstar> p = name == "ompl-rrtstar"
                                          ? std::make_shared<og::RRTstar>(si)
                                          : std::make_shared<og::InformedRRTstar>(si);
     p->setRange(cs.range);
@@ -239,18 +251,18 @@ JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario,
     p->setGoalBias(cs.goal_bias);
     p->setKNearest(false);
     planner = p;
-  } else if (key.planner == "ompl-bitstar") {
+  } else if (name == "ompl-bitstar") {
     auto p = std::make_shared<og::BITstar>(si);
     p->setRewireFactor(cs.rewire_factor);
     p->setUseKNearest(false);
     planner = p;
-  } else if (key.planner == "ompl-trrt") {
+  } else if (name == "ompl-trrt") {
     auto p = std::make_shared<og::TRRT>(si);
     p->setRange(cs.range);
     p->setGoalBias(cs.goal_bias);
     planner = p;
   } else {
-    throw carrt::InputError("unknown OMPL planner '" + key.planner + "'");
+    throw carrt::InputError("unknown OMPL planner '" + name + "'");
   }
   planner->setProblemDefinition(pdef);
   planner->setup();
@@ -272,8 +284,8 @@ JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario,
           o.trace.push_back({elapsed(), as_count(iterations), best});
         }
       });
-  const auto& deadlines = suite.deadlines;
   const double budget = deadlines.back();
+  const double growth_end = (1 - polish_share) * budget;
   std::size_t next = 0;
   auto record = [&](double at, double now) {
     o.rows.push_back({at, now, std::isfinite(best), best, as_count(iterations), as_count(vertices),
@@ -282,7 +294,7 @@ JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario,
   const ob::PlannerTerminationCondition ptc([&] {
     const double now = elapsed();
     for (; next < deadlines.size() && deadlines[next] <= now; ++next) record(deadlines[next], now);
-    return now >= budget ||
+    return now >= budget || (polish_share > 0 && std::isfinite(best) && now >= growth_end) ||
            (suite.max_iterations > 0 && iterations && as_count(iterations) >= suite.max_iterations);
   });
   const ob::PlannerStatus status = planner->solve(ptc);
@@ -301,6 +313,8 @@ JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario,
     }
     const carrt::PathCheck check = carrt::check_path(scenario, pts);
     o.path_valid = check.valid;
+    if (final_path && check.valid)
+      for (const auto& q : pts) final_path->push_back({q[0], q[1]});
     if (check.valid) {
       o.solved = true;
       o.cost = check.cost;
@@ -334,7 +348,72 @@ JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario,
                 {"range", std::to_string(cs.range)},
                 {"rewire_factor", std::to_string(cs.rewire_factor)},
                 {"goal_bias", std::to_string(cs.goal_bias)}};
+  if (polish_share > 0) o.settings["polish"] = std::to_string(polish_share);
   return o;
+}
+
+template <class P>
+JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario,
+                 const carrt::bench::Suite& suite, const JobKey& key) {
+  if (!carrt::bench::is_polish_label(key.planner))
+    return solve_ompl(prob, scenario, suite, key, key.planner, suite.deadlines, 0.0, nullptr);
+  // One solve per deadline: OMPL's planner, then carrt's refinement of its path
+  // until that deadline, counted from before OMPL's set-up (which so shortens the polish).
+  const std::string name =
+      key.planner.substr(0, key.planner.size() - carrt::bench::kPolishSuffix.size());
+  const carrt::PlannerSettings cs = carrt::bench::planner_settings(suite, key.planner);
+  JobOutput out;
+  for (const double d : suite.deadlines) {
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+    std::vector<Point2> pts;
+    JobOutput o = solve_ompl(prob, scenario, suite, key, name, {d}, cs.polish, &pts);
+    if (o.solved) {
+      tbb::task_arena arena(1);
+      carrt::PathRefiner<P> refiner(prob, std::move(pts), prob.objective.grid_spacing(), arena);
+      double best = o.cost;
+      refiner.run(
+          static_cast<int>(cs.polish_rounds), [&] { return elapsed() >= d; },
+          [&] {
+            if (refiner.total() < best) {
+              best = refiner.total();
+              o.trace.push_back({elapsed(), o.iterations, best});
+            }
+          });
+      std::vector<std::vector<double>> path;
+      for (const auto& q : refiner.points()) path.push_back({q[0], q[1]});
+      const carrt::PathCheck check = carrt::check_path(scenario, path);
+      if (!check.valid || std::abs(check.cost - best) > 1e-6 * std::max(1.0, best))
+        throw std::runtime_error(
+            "job " + key.str() + ": the polished OMPL path does not check (" +
+            (check.valid ? "cost " + std::to_string(check.cost) + " vs " + std::to_string(best)
+                         : check.problem) +
+            ")");
+      // best only ever fell below OMPL's own cost when the refiner's path did.
+      if (check.cost < o.cost) {
+        o.cost = check.cost;
+        o.path_length = 0;
+        for (std::size_t i = 1; i < path.size(); ++i)
+          o.path_length += std::hypot(path[i][0] - path[i - 1][0], path[i][1] - path[i - 1][1]);
+      }
+      o.time_s = elapsed();
+      o.rows.back().cost = o.cost;
+    }
+    o.rows.back().time = o.time_s;
+    out.rows.push_back(o.rows.back());
+    out.trace = o.trace;
+    out.solved = o.solved;
+    out.cost = o.cost;
+    out.path_valid = o.path_valid;
+    out.path_length = o.path_length;
+    out.time_s = o.time_s;
+    out.iterations = o.iterations;
+    out.vertices_te = o.vertices_te;
+    out.settings = o.settings;
+  }
+  out.key = key;
+  return out;
 }
 
 JobOutput run_ompl_job(const carrt::bench::PreparedScenario& ps, const carrt::bench::Suite& suite,

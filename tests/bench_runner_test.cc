@@ -397,6 +397,14 @@ TEST(BenchSuite, PolishNeedsAPolishLabel) {
   EXPECT_TRUE(carrt::bench::parse_carrt_label("carrt-m+polish").polish);
   EXPECT_EQ(carrt::bench::parse_carrt_label("carrt-m+polish").kind, carrt::PlannerKind::CarrtM);
   EXPECT_FALSE(carrt::bench::parse_carrt_label("carrt-m").polish);
+  // A backend's polish label (carrt_ompl's) takes its share from its own block.
+  json k = tiny_suite();
+  k["planners"] = {"rrt", "ompl-rrtstar+polish"};
+  k["settings"] = {{"ompl-rrtstar+polish", {{"polish", 0.3}}}};
+  const auto suite = carrt::bench::parse_suite(k, ".");
+  EXPECT_TRUE(carrt::bench::is_polish_label("ompl-rrtstar+polish"));
+  EXPECT_FALSE(carrt::bench::is_polish_label("ompl-rrtstar"));
+  EXPECT_EQ(carrt::bench::planner_settings(suite, "ompl-rrtstar+polish").polish, 0.3);
 }
 
 TEST_F(BenchRun, ArmScenariosRunWithAnUnknownReference) {

@@ -298,11 +298,15 @@ Suite load_suite(const fs::path& file) {
   }
 }
 
+bool is_polish_label(const std::string& label) {
+  return label.size() > kPolishSuffix.size() &&
+         label.compare(label.size() - kPolishSuffix.size(), kPolishSuffix.size(), kPolishSuffix) ==
+             0;
+}
+
 CarrtLabel parse_carrt_label(const std::string& label) {
-  static const std::string kPolish = "+polish";
-  if (label.size() > kPolish.size() &&
-      label.compare(label.size() - kPolish.size(), kPolish.size(), kPolish) == 0)
-    return {parse_planner_kind(label.substr(0, label.size() - kPolish.size())), true};
+  if (is_polish_label(label))
+    return {parse_planner_kind(label.substr(0, label.size() - kPolishSuffix.size())), true};
   return {parse_planner_kind(label), false};
 }
 
@@ -312,13 +316,9 @@ PlannerSettings planner_settings(const Suite& suite, const std::string& planner)
   if (suite.settings.contains(planner))
     apply_block(suite.settings[planner], "settings." + planner, s);
   // A polished solve is one solve per deadline (its polish comes at the end of
-  // its own budget), so only the "+polish" labels may polish; they default to
-  // a fifth of each budget.
-  bool polished = false;
-  try {
-    polished = parse_carrt_label(planner).polish;
-  } catch (const InputError&) {  // another backend's planner: its settings are its own
-  }
+  // its own budget), so only the "+polish" labels (carrt's, or a backend's such
+  // as carrt_ompl's) may polish; they default to a fifth of each budget.
+  const bool polished = is_polish_label(planner);
   if (polished && s.polish == 0) s.polish = kDefaultPolishShare;
   if (!polished && s.polish > 0)
     fail("settings." + planner + ".polish",

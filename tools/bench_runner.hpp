@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "carrt/engine/arm_scenario.hpp"
@@ -142,6 +143,10 @@ struct CarrtLabel {
   bool polish;
 };
 CarrtLabel parse_carrt_label(const std::string& label);
+/// Whether `label` names a polished planner: "<planner>+polish" (carrt's or a
+/// backend's, e.g. carrt_ompl's "ompl-rrtstar+polish").
+inline constexpr std::string_view kPolishSuffix = "+polish";
+bool is_polish_label(const std::string& label);
 /// The polish share of a "+polish" label whose settings do not set one.
 inline constexpr double kDefaultPolishShare = 0.2;
 /// PlannerSettings from the suite's overrides for `planner` (the "*" block, then
