@@ -196,6 +196,17 @@ TEST(PathRefiner, StopRequestsEndTheWorkWithAValidCheaperPath) {
   EXPECT_GT(full.total(), straight * (1 - 1e-9));
 }
 
+TEST(PathRefiner, StartInsideTheGoalIsTheOnePointPath) {
+  PlaneScenario s = test::bumpy_with_obstacles(CostType::Integral);
+  s.goal_center = {s.start[0] + 0.2, s.start[1]};
+  PlannerSettings settings = iteration_limited(50, 1);
+  settings.polish = 0.5;
+  const PlanResult r = plan(s, PlannerKind::CarrtW, settings);
+  ASSERT_TRUE(r.solved);
+  EXPECT_EQ(r.path.size(), 1u);
+  EXPECT_EQ(r.cost, 0.0);
+}
+
 TEST(PolishSettings, AreValidated) {
   const PlaneScenario s = test::bumpy_with_obstacles(CostType::Integral);
   for (const double bad : {-0.1, 1.0, 1.5, std::numeric_limits<double>::quiet_NaN()}) {

@@ -6,8 +6,8 @@ independent checker (tools/check_result.py).
       --seeds 7 8 --threads 1 2 --budgets 0.03 0.4
 
 Runs `carrt plan` for each scenario x planner x thread count x seed x budget
-(carrt-m only on planar scenarios, not on those whose space is "nao_arms":
-it needs a unicycle), one solve at a time,
+x polish share (carrt-m and polish > 0 only on planar scenarios, not on those
+whose space is "nao_arms": they need the plane), one solve at a time,
 and fails when a solve exits non-zero or its result does not pass the checker:
 a valid path from start to goal whose recomputed cost agrees with the reported
 one within 1 %, an honest anytime trace, or an empty path when unsolved.
@@ -38,20 +38,24 @@ def main():
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--seeds", type=int, nargs="+", default=[7, 8])
     ap.add_argument("--budgets", type=float, nargs="+", default=[0.03, 0.4])
+    ap.add_argument("--polish", type=float, nargs="+", default=[0.0],
+                    help="polish shares (carrt plan --polish); 0: off")
     ap.add_argument("--tolerance", type=float, default=0.01)
     a = ap.parse_args()
     checker = os.path.join(ROOT, "tools", "check_result.py")
     failures = solves = 0
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "result.json")
-        for scen, planner, threads, seed, budget in itertools.product(
-                a.scenarios, a.planners, a.threads, a.seeds, a.budgets):
-            if planner == "carrt-m" and is_arm_scenario(scen):
+        for scen, planner, threads, seed, budget, polish in itertools.product(
+                a.scenarios, a.planners, a.threads, a.seeds, a.budgets, a.polish):
+            if (planner == "carrt-m" or polish > 0) and is_arm_scenario(scen):
                 continue
-            what = f"{os.path.relpath(scen, ROOT)} {planner} threads {threads} seed {seed} budget {budget} s"
+            what = (f"{os.path.relpath(scen, ROOT)} {planner} threads {threads} seed {seed} budget {budget} s"
+                    f" polish {polish}")
             solves += 1
             r = subprocess.run([a.carrt, "plan", scen, "--planner", planner, "--time", str(budget), "--seed",
-                                str(seed), "--threads", str(threads), "--out", out, "--quiet"],
+                                str(seed), "--threads", str(threads), "--polish", str(polish), "--out", out,
+                                "--quiet"],
                                capture_output=True, text=True)
             if r.returncode != 0:
                 failures += 1

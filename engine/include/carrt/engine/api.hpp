@@ -83,7 +83,7 @@ class Solver {
   /// A second call continues growing the same trees with a fresh budget.
   PlanResult solve();
   /// The best path so far and its exact cost, as one consistent snapshot
-  /// (published by the solver after each improving iteration; never a torn
+  /// (published by the solver after each improving iteration or polish pass; never a torn
   /// parent chain); nothing before the first goal path. Lock-free: never waits
   /// for the solver, which never waits for readers. O(path length) (a copy).
   std::optional<BestSolution> best() const;

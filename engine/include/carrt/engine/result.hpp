@@ -68,8 +68,9 @@ struct TreeDump {
 
 /// The outcome of one solve: a plain value, owned by the caller. When !solved,
 /// `path` is empty and `cost` is 0 (meaningless); otherwise `path` runs from the
-/// start to the cheapest vertex of T_e inside the goal disc and `cost` is its
-/// exact cost, in the units of the scenario's cost definition.
+/// start to the cheapest vertex of T_e inside the goal disc (or, with
+/// PlannerSettings::polish, the refined path when it is cheaper) and `cost` is
+/// its exact cost, in the units of the scenario's cost definition.
 struct PlanResult {
   bool solved = false;
   double cost = 0.0;  // exact cost of `path` under the scenario's cost definition
