@@ -110,27 +110,41 @@ TEST(ParallelPolish, TwoThreadsGiveTheOneThreadPath) {
   EXPECT_EQ(a.cost, b.cost);
 }
 
-TEST(ParallelPolish, TimeLimitedSolveReturnsAPolishedExactPathByItsBudget) {
+TEST(ParallelPolish, ReadersAndCheckpointsSeeThePolishedPath) {
   const PlaneScenario s = test::bumpy_with_obstacles(CostType::MechanicalWork);
-  PlannerSettings settings;
-  settings.time_limit_s = 0.2;
-  settings.threads = 2;
+  PlannerSettings settings = iteration_limited(300, 2);
   settings.polish = 0.3;
-  settings.checkpoints_s = {0.05, 0.2};
+  settings.polish_rounds = 2;
+  settings.checkpoints_s = {500, 900};  // never reached: both hold the final state
   Solver solver(s, PlannerKind::RrtStar, settings);
   const PlanResult r = solver.solve();
   expect_exact(s, r);
-  // Generous: the budget plus what a loaded machine may add (the overshoot
-  // targets are measured in bench/deadline_bench).
-  EXPECT_LT(r.stats.time_s, settings.time_limit_s + 0.5);
-  EXPECT_LE(r.cost, r.stats.unpolished_cost);
-  // The reader's snapshot and the final checkpoint hold the polished answer.
+  EXPECT_LT(r.cost, r.stats.unpolished_cost);
   const auto best = solver.best();
   ASSERT_TRUE(best.has_value());
   EXPECT_EQ(best->cost, r.cost);
   EXPECT_EQ(best->path, r.path);
   ASSERT_EQ(r.checkpoints.size(), 2u);
   EXPECT_EQ(r.checkpoints.back().cost, r.cost);
+}
+
+TEST(ParallelPolish, TimeLimitedSolveReturnsAValidExactPath) {
+  const PlaneScenario s = test::bumpy_with_obstacles(CostType::Integral);
+  PlannerSettings settings;
+  settings.time_limit_s = 0.2;
+  settings.threads = 2;
+  settings.polish = 0.3;
+  const PlanResult r = plan(s, PlannerKind::RrtStar, settings);
+  // Whether it solved depends on the machine's speed (sanitizer builds are slow);
+  // what it reports must hold either way.
+  if (r.solved) {
+    expect_exact(s, r);
+  } else {
+    EXPECT_TRUE(r.path.empty());
+  }
+  // Generous: the budget plus what a loaded machine or a sanitizer may add (the
+  // overshoot targets are measured in bench/deadline_bench).
+  EXPECT_LT(r.stats.time_s, settings.time_limit_s + 2.0);
 }
 
 /// A path from the start to the goal of the constant-cost map that zigzags: the
