@@ -372,26 +372,30 @@ JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario,
     if (o.solved) {
       tbb::task_arena arena(1);
       carrt::PathRefiner<P> refiner(prob, std::move(pts), prob.objective.grid_spacing(), arena);
+      // The best path seen, not the last: a subdivision may shift the
+      // mechanical work's 1 cm step grid and cost a hair (as in the planners).
       double best = o.cost;
+      std::vector<Point2> best_points;
       refiner.run(
           static_cast<int>(cs.polish_rounds), [&] { return elapsed() >= d; },
           [&] {
             if (refiner.total() < best) {
               best = refiner.total();
+              best_points = refiner.points();
               o.trace.push_back({elapsed(), o.iterations, best});
             }
           });
       std::vector<std::vector<double>> path;
-      for (const auto& q : refiner.points()) path.push_back({q[0], q[1]});
-      const carrt::PathCheck check = carrt::check_path(scenario, path);
+      for (const auto& q : best_points) path.push_back({q[0], q[1]});
+      const carrt::PathCheck check =
+          path.empty() ? carrt::PathCheck{true, "", o.cost} : carrt::check_path(scenario, path);
       if (!check.valid || std::abs(check.cost - best) > 1e-6 * std::max(1.0, best))
         throw std::runtime_error(
             "job " + key.str() + ": the polished OMPL path does not check (" +
             (check.valid ? "cost " + std::to_string(check.cost) + " vs " + std::to_string(best)
                          : check.problem) +
             ")");
-      // best only ever fell below OMPL's own cost when the refiner's path did.
-      if (check.cost < o.cost) {
+      if (!path.empty() && check.cost < o.cost) {
         o.cost = check.cost;
         o.path_length = 0;
         for (std::size_t i = 1; i < path.size(); ++i)
