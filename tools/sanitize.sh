@@ -56,7 +56,7 @@ fi
 if [ "$what" = tsan ] || [ "$what" = all ]; then
   build="$root/build-tsan"
   configure "$build" "-fsanitize=thread"
-  targets=(planner_test profile_test)
+  targets=(planner_test profile_test polish_test)
   # Test binaries added later (e.g. parallel_test) are picked up from tests/CMakeLists.txt.
   for t in $(sed -n 's/^carrt_add_test(\([a-z_]*parallel[a-z_]*\) .*/\1/p' "$root/tests/CMakeLists.txt"); do
     targets+=("$t")

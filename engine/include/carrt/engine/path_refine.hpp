@@ -310,16 +310,20 @@ requires(Problem::kDim == 2) class PathRefiner {
       if (first_centre >= pts_.size()) break;
       const std::size_t count = (pts_.size() - 1 - first_centre) / (2 * w) + 1;
       std::vector<Proposal> props(count);
-      tsan::ForkJoin region;  // TBB's fork/join, told to ThreadSanitizer (no-op otherwise)
-      arena_.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count),
-                          [&](const tbb::blocked_range<std::size_t>& r) {
-                            region.task_begin();
-                            for (std::size_t k = r.begin(); k != r.end() && !stopped(); ++k)
-                              props[k] = propose(first_centre + 2 * w * k, w, step);
-                            region.task_end();
-                          });
-      });
+      {
+        // TBB's fork/join, told to ThreadSanitizer (no-op otherwise); its join
+        // edge is taken when it is destroyed, so before props is read below.
+        tsan::ForkJoin region;
+        arena_.execute([&] {
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count),
+                            [&](const tbb::blocked_range<std::size_t>& r) {
+                              region.task_begin();
+                              for (std::size_t k = r.begin(); k != r.end() && !stopped(); ++k)
+                                props[k] = propose(first_centre + 2 * w * k, w, step);
+                              region.task_end();
+                            });
+        });
+      }
       for (const auto& pr : props) {
         if (!pr.moved) continue;
         std::copy(pr.q.begin(), pr.q.end(), pts_.begin() + static_cast<std::ptrdiff_t>(pr.first));
