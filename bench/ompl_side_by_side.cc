@@ -359,10 +359,10 @@ JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario,
     return solve_ompl(prob, scenario, suite, key, key.planner, suite.deadlines, 0.0, nullptr);
   // One solve per deadline: OMPL's planner, then carrt's refinement of its path
   // until that deadline, counted from before OMPL's set-up (which so shortens the polish).
-  const std::string name =
-      key.planner.substr(0, key.planner.size() - carrt::bench::kPolishSuffix.size());
+  const std::string name = carrt::bench::polish_base(key.planner);
   const carrt::PlannerSettings cs = carrt::bench::planner_settings(suite, key.planner);
   JobOutput out;
+  std::vector<carrt::bench::DeadlineRow> rows;
   for (const double d : suite.deadlines) {
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
@@ -372,30 +372,26 @@ JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario,
     if (o.solved) {
       tbb::task_arena arena(1);
       carrt::PathRefiner<P> refiner(prob, std::move(pts), prob.objective.grid_spacing(), arena);
-      // The best path seen, not the last: a subdivision may shift the
-      // mechanical work's 1 cm step grid and cost a hair (as in the planners).
-      double best = o.cost;
-      std::vector<Point2> best_points;
       refiner.run(
           static_cast<int>(cs.polish_rounds), [&] { return elapsed() >= d; },
           [&] {
-            if (refiner.total() < best) {
-              best = refiner.total();
-              best_points = refiner.points();
-              o.trace.push_back({elapsed(), o.iterations, best});
-            }
+            if (refiner.best_total() < o.trace.back().cost)
+              o.trace.push_back({elapsed(), o.iterations, refiner.best_total()});
           });
-      std::vector<std::vector<double>> path;
-      for (const auto& q : best_points) path.push_back({q[0], q[1]});
-      const carrt::PathCheck check =
-          path.empty() ? carrt::PathCheck{true, "", o.cost} : carrt::check_path(scenario, path);
-      if (!check.valid || std::abs(check.cost - best) > 1e-6 * std::max(1.0, best))
-        throw std::runtime_error(
-            "job " + key.str() + ": the polished OMPL path does not check (" +
-            (check.valid ? "cost " + std::to_string(check.cost) + " vs " + std::to_string(best)
-                         : check.problem) +
-            ")");
-      if (!path.empty() && check.cost < o.cost) {
+      if (refiner.best_total() < o.cost) {
+        // best_points(), not points(): a subdivision may cost a mechanical-work
+        // path a hair after its best.
+        std::vector<std::vector<double>> path;
+        for (const auto& q : refiner.best_points()) path.push_back({q[0], q[1]});
+        const carrt::PathCheck check = carrt::check_path(scenario, path);
+        if (!check.valid ||
+            std::abs(check.cost - refiner.best_total()) > 1e-6 * std::max(1.0, check.cost))
+          throw std::runtime_error("job " + key.str() +
+                                   ": the polished OMPL path does not check (" +
+                                   (check.valid ? "cost " + std::to_string(check.cost) + " vs " +
+                                                      std::to_string(refiner.best_total())
+                                                : check.problem) +
+                                   ")");
         o.cost = check.cost;
         o.path_length = 0;
         for (std::size_t i = 1; i < path.size(); ++i)
@@ -405,18 +401,10 @@ JobOutput run_on(const P& prob, const carrt::PlaneScenario& scenario,
       o.rows.back().cost = o.cost;
     }
     o.rows.back().time = o.time_s;
-    out.rows.push_back(o.rows.back());
-    out.trace = o.trace;
-    out.solved = o.solved;
-    out.cost = o.cost;
-    out.path_valid = o.path_valid;
-    out.path_length = o.path_length;
-    out.time_s = o.time_s;
-    out.iterations = o.iterations;
-    out.vertices_te = o.vertices_te;
-    out.settings = o.settings;
+    rows.push_back(o.rows.back());
+    out = std::move(o);  // the job's final state is the last (longest) solve's
   }
-  out.key = key;
+  out.rows = std::move(rows);
   return out;
 }
 

@@ -32,6 +32,14 @@ PlannerSettings iteration_limited(std::uint64_t iterations, unsigned threads) {
   return s;
 }
 
+/// iteration_limited() with a polish share and two refinement rounds.
+PlannerSettings polished(std::uint64_t iterations, unsigned threads, double share) {
+  PlannerSettings s = iteration_limited(iterations, threads);
+  s.polish = share;
+  s.polish_rounds = 2;
+  return s;
+}
+
 /// A solved result whose path checks and whose cost is check_path's.
 void expect_exact(const PlaneScenario& s, const PlanResult& r) {
   ASSERT_TRUE(r.solved);
@@ -49,11 +57,11 @@ TEST_P(Polish, PolishedPathIsExactAndNoWorseThanTheTreesBest) {
   for (const PlannerKind kind : {PlannerKind::RrtStar, PlannerKind::CarrtW, PlannerKind::CarrtM}) {
     SCOPED_TRACE(test::test_name(kind));
     PlannerSettings plain = iteration_limited(400, 1);
-    PlannerSettings polished = plain;
-    polished.polish = 0.2;
-    polished.polish_rounds = 3;
+    PlannerSettings with_polish = plain;
+    with_polish.polish = 0.2;
+    with_polish.polish_rounds = 3;
     const PlanResult a = plan(s, kind, plain);
-    const PlanResult b = plan(s, kind, polished);
+    const PlanResult b = plan(s, kind, with_polish);
     ASSERT_TRUE(a.solved);
     expect_exact(s, b);
     // The trees grew the same way (the iteration limit ended growth in both):
@@ -77,9 +85,7 @@ TEST_P(Polish, PolishedPathIsExactAndNoWorseThanTheTreesBest) {
 
 TEST_P(Polish, IterationLimitedPolishIsDeterministic) {
   const PlaneScenario s = test::bumpy_with_obstacles(GetParam());
-  PlannerSettings settings = iteration_limited(300, 1);
-  settings.polish = 0.5;
-  settings.polish_rounds = 2;
+  const PlannerSettings settings = polished(300, 1, 0.5);
   const PlanResult a = plan(s, PlannerKind::CarrtW, settings);
   const PlanResult b = plan(s, PlannerKind::CarrtW, settings);
   ASSERT_TRUE(a.solved);
@@ -94,17 +100,12 @@ INSTANTIATE_TEST_SUITE_P(Costs, Polish,
                                                                          : std::string("Work");
                          });
 
-// Named Parallel* so tools/sanitize.sh runs it under ThreadSanitizer: the
-// refiner's sweeps and the deadline test run on the arena's workers.
+// Named Parallel* so tools/sanitize.sh runs them under ThreadSanitizer: the
+// refiner's sweeps run on the arena's workers.
 TEST(ParallelPolish, TwoThreadsGiveTheOneThreadPath) {
   const PlaneScenario s = test::bumpy_with_obstacles(CostType::Integral);
-  PlannerSettings one = iteration_limited(300, 1);
-  one.polish = 0.2;
-  one.polish_rounds = 2;
-  PlannerSettings two = one;
-  two.threads = 2;
-  const PlanResult a = plan(s, PlannerKind::CarrtW, one);
-  const PlanResult b = plan(s, PlannerKind::CarrtW, two);
+  const PlanResult a = plan(s, PlannerKind::CarrtW, polished(300, 1, 0.2));
+  const PlanResult b = plan(s, PlannerKind::CarrtW, polished(300, 2, 0.2));
   ASSERT_TRUE(a.solved);
   EXPECT_EQ(a.path, b.path);
   EXPECT_EQ(a.cost, b.cost);
@@ -112,9 +113,7 @@ TEST(ParallelPolish, TwoThreadsGiveTheOneThreadPath) {
 
 TEST(ParallelPolish, ReadersAndCheckpointsSeeThePolishedPath) {
   const PlaneScenario s = test::bumpy_with_obstacles(CostType::MechanicalWork);
-  PlannerSettings settings = iteration_limited(300, 2);
-  settings.polish = 0.3;
-  settings.polish_rounds = 2;
+  PlannerSettings settings = polished(300, 2, 0.3);
   settings.checkpoints_s = {500, 900};  // never reached: both hold the final state
   Solver solver(s, PlannerKind::RrtStar, settings);
   const PlanResult r = solver.solve();

@@ -304,9 +304,12 @@ bool is_polish_label(const std::string& label) {
              0;
 }
 
+std::string polish_base(const std::string& label) {
+  return label.substr(0, label.size() - kPolishSuffix.size());
+}
+
 CarrtLabel parse_carrt_label(const std::string& label) {
-  if (is_polish_label(label))
-    return {parse_planner_kind(label.substr(0, label.size() - kPolishSuffix.size())), true};
+  if (is_polish_label(label)) return {parse_planner_kind(polish_base(label)), true};
   return {parse_planner_kind(label), false};
 }
 

@@ -147,6 +147,8 @@ CarrtLabel parse_carrt_label(const std::string& label);
 /// backend's, e.g. carrt_ompl's "ompl-rrtstar+polish").
 inline constexpr std::string_view kPolishSuffix = "+polish";
 bool is_polish_label(const std::string& label);
+/// The planner name of a polish label ("carrt-w+polish" -> "carrt-w").
+std::string polish_base(const std::string& label);
 /// The polish share of a "+polish" label whose settings do not set one.
 inline constexpr double kDefaultPolishShare = 0.2;
 /// PlannerSettings from the suite's overrides for `planner` (the "*" block, then

@@ -25,7 +25,7 @@ namespace carrt {
 /// move, shortcut and corner cut lowers the exact cost by more than rounding
 /// noise. (Subdivision is cost-neutral for the integral cost; for the
 /// mechanical work it shifts the 1 cm step grid and so the cost by a hair
-/// either way, which is why callers keep the best path they saw.) The work is a
+/// either way, which is why best_points() keeps the best path seen.) The work is a
 /// fixed sequence of operations on the path; the parallel moves touch disjoint
 /// stretches of it, so the outcome does not depend on the thread count. A stop
 /// request ends the work early at the next proposal; the path is then as valid
@@ -41,6 +41,8 @@ requires(Problem::kDim == 2) class PathRefiner {
       : p_(p), pts_(std::move(points)), h_(h), arena_(arena) {
     seg_.resize(pts_.size() - 1);
     for (std::size_t i = 0; i + 1 < pts_.size(); ++i) seg_[i] = cost(pts_[i], pts_[i + 1]);
+    best_pts_ = pts_;
+    best_total_ = total();
   }
 
   /// Rounds of: shortcuts and corner cuts, subdivision to pieces of at most
@@ -65,11 +67,20 @@ requires(Problem::kDim == 2) class PathRefiner {
   /// The exact cost of points(): the sum of its segments' motion costs in path
   /// order (bit for bit what check_path adds up).
   double total() const { return std::accumulate(seg_.begin(), seg_.end(), 0.0); }
+  /// The cheapest path at the end of any pass so far (the input at first), and
+  /// its total(): a subdivision may leave points() a hair costlier than that.
+  const std::vector<Point2>& best_points() const { return best_pts_; }
+  double best_total() const { return best_total_; }
 
  private:
   bool stopped() const { return stop_ && stop_(); }
   void report(double before) {
-    if (progress_ && total() < before) progress_();
+    const double now = total();
+    if (now < best_total_) {
+      best_total_ = now;
+      best_pts_ = pts_;
+    }
+    if (progress_ && now < before) progress_();
   }
 
   void run_rounds(int rounds) {
@@ -351,6 +362,8 @@ requires(Problem::kDim == 2) class PathRefiner {
   std::vector<double> seg_;  // seg_[i] = cost(pts_[i] -> pts_[i + 1])
   double h_;
   tbb::task_arena& arena_;
+  std::vector<Point2> best_pts_;
+  double best_total_;
   std::function<bool()> stop_;
   std::function<void()> progress_;
 };

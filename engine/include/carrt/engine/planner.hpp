@@ -1461,10 +1461,10 @@ class Planner {
       PathRefiner<Problem> refiner(problem_, std::move(pts), problem_.objective.grid_spacing(),
                                    arena_);
       const auto progress = [&] {
-        const double c = refiner.total();
+        const double c = refiner.best_total();
         if (c < reported_cost()) {
           polish_cost_ = c;
-          polish_path_ = refiner.points();
+          polish_path_ = refiner.best_points();
           BestSolution b;
           b.cost = c;
           b.t = elapsed();
