@@ -93,6 +93,28 @@ TEST_P(Polish, IterationLimitedPolishIsDeterministic) {
   EXPECT_EQ(a.cost, b.cost);
 }
 
+TEST_P(Polish, TheProfileHasThePolishPhase) {
+  const PlaneScenario s = test::bumpy_with_obstacles(GetParam());
+  PlannerSettings settings = polished(400, 1, 0.2);
+  settings.profile = true;
+  const PlanResult r = plan(s, PlannerKind::CarrtW, settings);
+  ASSERT_TRUE(r.solved);
+  const PhaseStats& polish = r.profile[Phase::Polish];
+  EXPECT_EQ(polish.calls, 1u);
+  // Every improvement the polish published is one item, and one trace entry.
+  std::uint64_t after_growth = 0;
+  for (const TraceEntry& e : r.trace) after_growth += e.cost < r.stats.unpolished_cost ? 1 : 0;
+  EXPECT_GE(polish.items, 1u);
+  EXPECT_EQ(polish.items, after_growth);
+  EXPECT_GT(polish.time_s, 0.0);
+  EXPECT_LE(r.profile.total_time_s(), r.stats.time_s);
+  // Without polish the phase is empty.
+  settings.polish = 0;
+  const PlanResult plain = plan(s, PlannerKind::CarrtW, settings);
+  EXPECT_EQ(plain.profile[Phase::Polish].calls, 0u);
+  EXPECT_EQ(plain.profile[Phase::Polish].time_s, 0.0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Costs, Polish,
                          ::testing::Values(CostType::Integral, CostType::MechanicalWork),
                          [](const auto& param_info) {

@@ -1458,11 +1458,16 @@ class Planner {
       for (auto v = best_goal_; v != kNoVertex; v = tree_.parent[v]) pts.push_back(tree_.pos[v]);
       std::reverse(pts.begin(), pts.end());
       stats_.unpolished_cost = std::min(stats_.unpolished_cost, best_cost_);
+      // One phase for the whole refinement: its edge costs run on the workers,
+      // whose profilers do not see them.
+      if (s_.trace) prof_.set_tracing(true);
+      auto scope = prof_.scope(Phase::Polish);
       PathRefiner<Problem> refiner(problem_, std::move(pts), problem_.objective.grid_spacing(),
                                    arena_);
       const auto progress = [&] {
         const double c = refiner.best_total();
         if (c < reported_cost()) {
+          prof_.add_items(Phase::Polish, 1);
           polish_cost_ = c;
           polish_path_ = refiner.best_points();
           BestSolution b;

@@ -33,13 +33,14 @@ enum class Phase : std::uint8_t {
   RewireT,         // rewiring in Plan_DoubleTrees (both trees)
   RewireTe,        // rewiring in Plan_SingleTree (T_e)
   UpdateTree,      // Update_Tree, items = vertices pulled into T
+  Polish,          // the polish phase (PathRefiner), items = improvements published
   kCount
 };
 
 inline constexpr std::array<const char*, static_cast<std::size_t>(Phase::kCount)> kPhaseNames = {
-    "sample",    "nearest",         "near",      "ce_sample", "ce_evaluate",
-    "ce_select", "ce_update",       "ce_extend", "fragment",  "choose_parent",
-    "edge_cost", "collision_check", "rewire_T",  "rewire_Te", "update_tree"};
+    "sample",    "nearest",   "near",        "ce_sample",     "ce_evaluate", "ce_select",
+    "ce_update", "ce_extend", "fragment",    "choose_parent", "edge_cost",   "collision_check",
+    "rewire_T",  "rewire_Te", "update_tree", "polish"};
 
 struct PhaseStats {
   double time_s = 0.0;  // exclusive: time inside nested phases is not counted here
