@@ -92,9 +92,9 @@ if(CARRT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# libFuzzer target for the scenario loader (tests/fuzz/, docs/hardening.md): a separate
-# clang configuration, built and run by tools/fuzz.sh.
-option(CARRT_FUZZ "Build the libFuzzer target tests/fuzz/scenario_fuzz (clang only)" OFF)
+# libFuzzer targets for the scenario loader and the planners (tests/fuzz/,
+# docs/hardening.md): a separate clang configuration, built and run by tools/fuzz.sh.
+option(CARRT_FUZZ "Build the libFuzzer targets tests/fuzz/scenario_fuzz and plan_fuzz (clang only)" OFF)
 if(CARRT_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
