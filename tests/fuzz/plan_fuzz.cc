@@ -20,16 +20,11 @@
 // carrt::InputError is the expected outcome of bad input; anything else that
 // escapes, a crash, a sanitizer report, a leak, a timeout or a reported path
 // that does not check is a finding.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <string>
 #include <variant>
 
 #include "carrt/engine/api.hpp"
@@ -37,26 +32,9 @@
 #include "carrt/engine/errors.hpp"
 #include "carrt/engine/scenario.hpp"
 #include "carrt/engine/settings.hpp"
+#include "fuzz_files.hpp"
 
 namespace {
-
-namespace fs = std::filesystem;
-
-// One directory per fuzzing process (libFuzzer -jobs/-workers run several).
-const fs::path& work_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() /
-                 ("carrt_plan_fuzz_" + std::to_string(static_cast<long long>(::getpid())));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-void write_file(const fs::path& p, const char* data, std::size_t n) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out.write(data, static_cast<std::streamsize>(n));
-}
 
 carrt::PlannerSettings settings_for(std::uint8_t run, bool arm) {
   carrt::PlannerSettings s;
@@ -104,13 +82,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t run = data[0];
   const char* payload = reinterpret_cast<const char*>(data + 1);
   const std::size_t n = size - 1;
-  std::size_t split = 0;
-  while (split < n && payload[split] != '\0') ++split;
-  write_file(work_dir() / "s.json", payload, split);
-  const std::size_t csv_at = split < n ? split + 1 : n;
-  write_file(work_dir() / "grid.csv", payload + csv_at, n - csv_at);
   try {
-    const carrt::Scenario sc = carrt::load_any_scenario(work_dir() / "s.json");
+    const carrt::Scenario sc =
+        carrt::load_any_scenario(carrt::fuzz::write_scenario_files(payload, n));
     const bool arm = std::holds_alternative<carrt::ArmScenario>(sc);
     const carrt::PlanResult r = carrt::plan(sc, kind_for(run, arm), settings_for(run, arm));
     check_result(sc, r);

@@ -11,14 +11,10 @@
 // carrt::InputError is the expected outcome of bad input; anything else that
 // escapes (another exception, a crash, a sanitizer report, a leak, a timeout) is a
 // finding. An accepted scenario must also satisfy the loader's own contract.
-#include <unistd.h>
-
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <variant>
@@ -26,26 +22,9 @@
 #include "carrt/engine/arm_scenario.hpp"
 #include "carrt/engine/errors.hpp"
 #include "carrt/engine/scenario.hpp"
+#include "fuzz_files.hpp"
 
 namespace {
-
-namespace fs = std::filesystem;
-
-// One directory per fuzzing process (libFuzzer -jobs/-workers run several).
-const fs::path& work_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() /
-                 ("carrt_fuzz_" + std::to_string(static_cast<long long>(::getpid())));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-void write_file(const fs::path& p, const char* data, std::size_t n) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out.write(data, static_cast<std::streamsize>(n));
-}
 
 // The loader promises a grid it returns is consistent; a silent violation is a bug.
 void check_grid(const carrt::kernels::Grid2& g) {
@@ -89,13 +68,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const double bounds[2][2] = {{0.0, 1.0}, {0.0, 1.0}};
       check_grid(carrt::read_grid_csv(in, bounds, "fuzz.csv"));
     } else {
-      std::size_t split = 0;
-      while (split < n && payload[split] != '\0') ++split;
-      write_file(work_dir() / "s.json", payload, split);
-      const std::size_t csv_at = split < n ? split + 1 : n;
-      write_file(work_dir() / "grid.csv", payload + csv_at, n - csv_at);
       std::visit([](const auto& sc) { check_scenario(sc); },
-                 carrt::load_any_scenario(work_dir() / "s.json"));
+                 carrt::load_any_scenario(carrt::fuzz::write_scenario_files(payload, n)));
     }
   } catch (const carrt::InputError&) {
     // The documented outcome of bad input.
