@@ -149,13 +149,12 @@ TEST(ParallelReader, EverySnapshotIsAValidPathWithItsExactCost) {
   // edge ThreadSanitizer takes the worker's first loads of `go` for races with its
   // construction.
   tsan::ForkJoin handoff;
-  solving.enqueue([&] {
-    handoff.task_begin();
+  solving.enqueue(handoff.body([&] {
     while (!go.load(std::memory_order_acquire)) {
     }
     result = solver.solve();
     done.store(true, std::memory_order_release);
-  });
+  }));
   go.store(true, std::memory_order_release);
   std::vector<BestSolution> seen;
   while (!done.load(std::memory_order_acquire)) {
@@ -193,8 +192,7 @@ TEST(ParallelSnapshotBoard, ReadersNeverSeeATornValue) {
   // edge ThreadSanitizer takes the writer's loads of `reading` for races with its
   // construction (seen once in CI, 2026-12-14).
   tsan::ForkJoin handoff;
-  writer.enqueue([&] {
-    handoff.task_begin();
+  writer.enqueue(handoff.body([&] {
     while (!reading.load(std::memory_order_acquire)) {
     }
     for (std::uint64_t i = 1; i <= kPublishes; ++i) {
@@ -207,7 +205,7 @@ TEST(ParallelSnapshotBoard, ReadersNeverSeeATornValue) {
       }
     }
     done.store(true, std::memory_order_release);
-  });
+  }));
   std::uint64_t last = 0;
   while (!done.load(std::memory_order_acquire)) {
     const auto v = board.read();
@@ -308,13 +306,12 @@ TEST(ParallelDeadline, CancelEndsASolveWithItsBestPath) {
   // edge ThreadSanitizer takes the worker's first loads of `go` for races with its
   // construction.
   tsan::ForkJoin handoff;
-  solving.enqueue([&] {
-    handoff.task_begin();
+  solving.enqueue(handoff.body([&] {
     while (!go.load(std::memory_order_acquire)) {
     }
     result = solver.solve();
     done.store(true, std::memory_order_release);
-  });
+  }));
   go.store(true, std::memory_order_release);
   while (!solver.best() && !done.load(std::memory_order_acquire)) {
   }

@@ -17,16 +17,15 @@ int main(int argc, char**) {
   std::vector<double> in(4096, 1.0), out(4096);
   long shared = 0;
   for (int rep = 0; rep < 50; ++rep) {
-    carrt::tsan::ForkJoin region;
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, in.size(), 1), [&](const auto& r) {
-        region.task_begin();
-        for (auto i = r.begin(); i != r.end(); ++i)
-          out[i] = in[i] * 2;                                 // data written before the region
-        if (argc > 1) shared += static_cast<long>(r.size());  // the deliberate race
-        region.task_end();
+    {
+      carrt::tsan::ForkJoin region;  // its destructor takes the join edge
+      const auto part = region.body([&](const auto& r) {
+        for (auto i = r.begin(); i != r.end(); ++i) out[i] = in[i] * 2;  // written before
+        if (argc > 1) shared += static_cast<long>(r.size());             // the deliberate race
       });
-    });
+      arena.execute(
+          [&] { tbb::parallel_for(tbb::blocked_range<std::size_t>(0, in.size(), 1), part); });
+    }
     in[0] = out[1];  // data written by the task bodies, read after the region
   }
   std::printf("%ld %g\n", shared, in[0]);

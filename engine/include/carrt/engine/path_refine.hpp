@@ -327,12 +327,10 @@ requires(Problem::kDim == 2) class PathRefiner {
         tsan::ForkJoin region;
         arena_.execute([&] {
           tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count),
-                            [&](const tbb::blocked_range<std::size_t>& r) {
-                              region.task_begin();
+                            region.body([&](const tbb::blocked_range<std::size_t>& r) {
                               for (std::size_t k = r.begin(); k != r.end() && !stopped(); ++k)
                                 props[k] = propose(first_centre + 2 * w * k, w, step);
-                              region.task_end();
-                            });
+                            }));
         });
       }
       for (const auto& pr : props) {

@@ -367,20 +367,16 @@ class Planner {
     cost_changed_.resize(frozen_size_, 0);
     const std::uint64_t first = stats_.iterations, replayed = stats_replayed_;
     const auto t_begin = Clock::now();
-    std::atomic<std::uint64_t> hb{0};
-    hb.fetch_add(1, std::memory_order_acq_rel);  // see handoff below
-    arena_.execute([&] {
-      tbb::parallel_for(
-          tbb::blocked_range<std::size_t>(0, n, 1),
-          [&](const auto& r) {
-            (void)hb.load(std::memory_order_acquire);
-            for (std::size_t i = r.begin(); i != r.end(); ++i)
-              speculate(specs_[i], first + i, i == 0);
-            hb.fetch_add(1, std::memory_order_acq_rel);
-          },
-          tbb::simple_partitioner());
-    });
-    (void)hb.load(std::memory_order_acquire);
+    {
+      tsan::ForkJoin region;  // TBB's fork/join, told to ThreadSanitizer (no-op otherwise)
+      const auto part = region.body([&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) speculate(specs_[i], first + i, i == 0);
+      });
+      arena_.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), part,
+                          tbb::simple_partitioner());
+      });
+    }
     const auto t_commit = Clock::now();
     std::size_t committed = 0;
     for (; committed < n && !out_of_time(); ++committed) {
@@ -394,12 +390,6 @@ class Planner {
     stats_.commit_s += std::chrono::duration<double>(t_end - t_commit).count();
     if (s_.round_samples == 0) adapt_round(n, stats_replayed_ - replayed, speculated, t_end);
   }
-
-  // handoff: oneTBB's own task hand-over already orders the solving thread's
-  // writes before the workers' reads and back, but inside an uninstrumented
-  // libtbb ThreadSanitizer cannot see it; the acquire/release pairs on a local
-  // counter around each parallel loop state the same order in a form it sees
-  // (a few atomic operations per task).
 
   /// The next round's size (results do not depend on it): halve it while more
   /// than three quarters of the speculations are wasted (a tiny tree, where
@@ -1108,7 +1098,7 @@ class Planner {
     std::vector<double> best(P);
     for (std::size_t j = 0; j < m; ++j)
       for (std::size_t a = 0; a < k; ++a) best[j * k + a] = g.mean[j][static_cast<Eigen::Index>(a)];
-    double best_cost;
+    double best_cost = kInf;           // set by rank(); the initialiser quiets GCC 12
     rank(best.data(), 1, &best_cost);  // the straight line
     std::vector<double> buf(N * P), costs(N);
     CeOutcome out;
@@ -1254,37 +1244,32 @@ class Planner {
       if (hi > lo) f(lo, hi - lo);
     };
     std::atomic<bool> late{false};
-    std::atomic<std::uint64_t> hb{0};  // the handoff of grow_round
-    if (workers_.size() == 1) {        // one thread: no task arena to enter
+    if (workers_.size() == 1) {  // one thread: no task arena to enter
       for (std::size_t b = 0; b < blocks; ++b) {
         if (out_of_time()) return false;
         run(b);
       }
       return true;
     }
-    hb.fetch_add(1, std::memory_order_acq_rel);
-    tsan::ForkJoin region;  // TBB's fork/join, told to ThreadSanitizer (no-op otherwise)
-    arena_.execute([&] {
-      tbb::this_task_arena::isolate([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
-          region.task_begin();
-          (void)hb.load(std::memory_order_acquire);
-          const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
-          block_event(slot, 'B');
-          for (std::size_t b = r.begin(); b != r.end(); ++b) {
-            if (late.load(std::memory_order_relaxed) || out_of_time()) {
-              late.store(true, std::memory_order_relaxed);
-              break;
-            }
-            run(b);
+    {
+      tsan::ForkJoin region;  // TBB's fork/join, told to ThreadSanitizer (no-op otherwise)
+      const auto part = region.body([&](const auto& r) {
+        const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
+        block_event(slot, 'B');
+        for (std::size_t b = r.begin(); b != r.end(); ++b) {
+          if (late.load(std::memory_order_relaxed) || out_of_time()) {
+            late.store(true, std::memory_order_relaxed);
+            break;
           }
-          block_event(slot, 'E');
-          hb.fetch_add(1, std::memory_order_acq_rel);
-          region.task_end();
-        });
+          run(b);
+        }
+        block_event(slot, 'E');
       });
-    });
-    (void)hb.load(std::memory_order_acquire);
+      arena_.execute([&] {
+        tbb::this_task_arena::isolate(
+            [&] { tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), part); });
+      });
+    }
     return !late.load();
   }
   void block_event(std::size_t slot, char kind) {
