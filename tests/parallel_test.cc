@@ -60,7 +60,9 @@ class ParallelGrowth : public ::testing::TestWithParam<std::tuple<PlannerKind, C
 // those of one worker (so Near ranged over all vertices, as in the sequential
 // algorithm), for a small and a large round.
 TEST_P(ParallelGrowth, KeepsTheInvariantsAndEqualsTheSequentialTrees) {
-  const auto [kind, type] = GetParam();
+  // Not a structured binding: clang 14 cannot capture one in a lambda.
+  const PlannerKind kind = std::get<0>(GetParam());
+  const CostType type = std::get<1>(GetParam());
   const auto s = bumpy_with_obstacles(type);
   auto run = [&](const auto& problem) {
     Planner one(problem, kind, iterations(1200, 1));

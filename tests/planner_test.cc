@@ -31,7 +31,9 @@ PlannerSettings iterations(std::uint64_t n, std::uint64_t seed = 1) {
 class TreeInvariants : public ::testing::TestWithParam<std::tuple<PlannerKind, CostType>> {};
 
 TEST_P(TreeInvariants, HoldAfterThousandsOfIterations) {
-  const auto [kind, type] = GetParam();
+  // Not a structured binding: clang 14 cannot capture one in a lambda.
+  const PlannerKind kind = std::get<0>(GetParam());
+  const CostType type = std::get<1>(GetParam());
   const auto s = bumpy_with_obstacles(type);
   auto run = [&](const auto& problem) {
     Planner planner(problem, kind, iterations(3000));
