@@ -6,7 +6,9 @@ function(carrt_add_test name)
   target_link_libraries(${name} PRIVATE carrt::engine GTest::gtest_main carrt_warnings)
   # GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics
   # headers (reached through xsimd and Eigen) in native builds: keep them as warnings.
-  target_compile_options(${name} PRIVATE -Werror -Wno-error=maybe-uninitialized -Wno-error=uninitialized)
+  # (Clang has no -Wmaybe-uninitialized.)
+  target_compile_options(${name} PRIVATE -Werror
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-error=maybe-uninitialized -Wno-error=uninitialized>)
   target_compile_definitions(${name} PRIVATE
     CARRT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
     CARRT_CLI_PATH="$<TARGET_FILE:carrt>")

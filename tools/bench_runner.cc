@@ -109,8 +109,9 @@ void apply_block(const json& block, const std::string& path, PlannerSettings& s)
     if (k == "threads") fail(f, "is set by the suite's 'threads_per_job'");
     if (k == "max_iterations") fail(f, "is set by the suite's 'max_iterations'");
     const auto& fields = setting_fields();
+    // An init-capture: clang 14 cannot capture the structured binding itself.
     const auto it = std::find_if(fields.begin(), fields.end(),
-                                 [&](const SettingField& sf) { return k == sf.name; });
+                                 [&key = k](const SettingField& sf) { return key == sf.name; });
     if (it == fields.end()) fail(f, "unknown planner setting (docs/planners.md lists them)");
     if (it->integer) {
       const std::uint64_t u = get_uint(v, f);

@@ -16,6 +16,12 @@ struct PlanarFeasibility {
   std::vector<double> disc_x, disc_y, disc_r2;         // closed discs
 
   /// True (per lane) where (x, y) is inside the bounds and outside every obstacle.
+  /// `&` on purpose, also for scalar bools: the one expression serves xsimd
+  /// masks, and the scalar reference must evaluate what the lanes evaluate.
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wbitwise-instead-of-logical"
+#endif
   template <class T>
   auto free(T x, T y) const {
     auto ok = (x >= lo[0]) & (x <= hi[0]) & (y >= lo[1]) & (y <= hi[1]);
@@ -27,6 +33,9 @@ struct PlanarFeasibility {
     }
     return ok;
   }
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
 };
 
 }  // namespace carrt::kernels

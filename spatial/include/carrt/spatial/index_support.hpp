@@ -7,10 +7,15 @@
 #include <cstdint>
 #include <limits>
 // nanoflann 1.4.3 trips GCC's -Wmaybe-uninitialized inside its own bounding-box code.
+// Clang has no such warning and would warn about the unknown name.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <nanoflann.hpp>
 #pragma GCC diagnostic pop
+#else
+#include <nanoflann.hpp>
+#endif
 #include <utility>
 #include <vector>
 
