@@ -4,8 +4,9 @@
 // everything before tbb::parallel_for happens before each task body and that every
 // task body happens before parallel_for returns; it then reports the planner's plain
 // reads of data written before the region (and writes read after it) as races. A
-// ForkJoin states exactly those two guarantees of TBB and nothing more, so real races
-// between task bodies are still reported. Without -fsanitize=thread every member is
+// ForkJoin states those two guarantees of TBB, and its TaskBody the hand-over of a
+// task's memory from one task to the next; nothing orders two task bodies running
+// at once, so real races between them are still reported. Without -fsanitize=thread every member is
 // empty and inlined away. See docs/hardening.md.
 #if defined(__SANITIZE_THREAD__)
 #define CARRT_TSAN_ANNOTATE 1
@@ -37,13 +38,13 @@ inline void release([[maybe_unused]] const void* p) {
 
 class ForkJoin;
 
-/// A task body that carries the fork edge in its own bytes. TBB copies (or moves)
-/// a body into every task it spawns, and a worker reads that copy (the captures)
-/// before the first line of the body runs; an acquire inside the body comes too
-/// late for those reads, and ThreadSanitizer then reports them, now and then, as
-/// races with the copy (seen in CI, 2026-12-21). So every copy acquires at its
-/// source's address first and releases at its own address last, and every call
-/// acquires at its own address first: the edges need no capture to find them.
+/// A task body that carries the fork edge in its own bytes. TBB copies a body
+/// into every task it spawns, and a worker reads that copy (the captures) before
+/// the first line of the body runs; an acquire inside the body comes too late for
+/// those reads, and ThreadSanitizer then reports them, now and then, as races with
+/// the copy (seen in CI, 2026-12-21). So every copy acquires at its source's
+/// address first and releases at its own address last, and every call acquires at
+/// its own address first: the edges need no capture to find them.
 /// TBB also reuses a finished task's memory for a task built by another thread,
 /// which TSan cannot see either; so a copy also acquires at its own address before
 /// writing it, and a call releases there after its last read of its own bytes.
@@ -55,12 +56,9 @@ class TaskBody {
   TaskBody(ForkJoin& region, F f) : region_((acquire(this), &region)), f_(std::move(f)) {
     release(this);
   }
+  // Also TBB's moves: with no move constructor declared, they take this one.
   TaskBody(const TaskBody& o) : region_(handed(o, this).region_), f_(o.f_) { release(this); }
-  TaskBody(TaskBody&& o) noexcept : region_(handed(o, this).region_), f_(std::move(o.f_)) {
-    release(this);
-  }
   TaskBody& operator=(const TaskBody&) = delete;
-  TaskBody& operator=(TaskBody&&) = delete;
   ~TaskBody() = default;
 
   template <class... A>
