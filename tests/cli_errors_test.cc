@@ -464,6 +464,26 @@ TEST_F(CliErrors, PolishOnAnArmScenario) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("'polish' needs a 2-D scenario"), std::string::npos) << r.output;
 }
+// oneTBB 2021.8 crashed (SIGSEGV) tearing down an arena of 100 000 slots: every
+// thread count a user can give is capped at carrt::kMaxThreads with a message.
+TEST_F(CliErrors, TooManyThreads) {
+  expect_error(plan(base_scenario(), flat_csv, "--threads 100000"), {"--threads", "<= 1024"});
+  expect_error(plan(base_scenario(), flat_csv, "--threads 1025"), {"--threads", "<= 1024"});
+}
+TEST_F(CliErrors, ManyThreadsOversubscribe) {
+  // Up to the cap a request is valid; oneTBB runs at most its own limit at once.
+  const RunResult r = plan(base_scenario(), flat_csv, "--threads 1024");
+  EXPECT_EQ(r.code, 0) << r.output;
+}
+TEST_F(CliErrors, BenchTooManyJobsOrThreads) {
+  const std::string scenario = quoted(std::string(CARRT_SCENARIO_DIR) + "/p1o-s2.json");
+  const std::string bench = "bench --scenarios " + scenario +
+                            " --planners rrt --seeds 1 --deadlines 0.01 --no-progress --out " +
+                            quoted((dir_ / "b").string());
+  expect_error(run(bench + " --jobs 100000"), {"--jobs", "<= 1024"});
+  expect_error(run(bench + " --threads-per-job 100000"), {"--threads-per-job", "<= 1024"});
+  EXPECT_FALSE(fs::exists(dir_ / "b" / "journal.jsonl"));
+}
 TEST_F(CliErrors, GoalBiasOne) {
   expect_error(plan(base_scenario(), flat_csv, "--goal-bias 1"), {"'goal_bias'"});
 }
@@ -639,6 +659,7 @@ TEST_F(CliErrors, ReferenceRejectsBadSettings) {
   const std::string scenario = quoted(std::string(CARRT_SCENARIO_DIR) + "/p1o-s2.json");
   expect_error(run("reference " + scenario + " --neighbourhood 7"), {"neighbourhood"});
   expect_error(run("reference " + scenario + " --spacing -1"), {"spacing"});
+  expect_error(run("reference " + scenario + " --threads 100000"), {"'threads'", "<= 1024"});
   expect_error(run("reference " + quoted((dir_ / "missing.json").string())), {"cannot be read"});
 }
 

@@ -268,6 +268,10 @@ TEST(Settings, InvalidValuesAreErrors) {
   bad = iterations(10);
   bad.time_limit_s = 0;
   EXPECT_THROW(plan(s, PlannerKind::Rrt, bad), InputError);
+  bad = iterations(10);
+  bad.threads = kMaxThreads + 1;  // oneTBB crashed tearing down an arena of 10^5 slots
+  EXPECT_THROW(plan(s, PlannerKind::CarrtW, bad), InputError);
+  EXPECT_THROW(WorkerThreads(100000), InputError);
   EXPECT_THROW(parse_planner_kind("rrt-star"), InputError);
   EXPECT_EQ(parse_planner_kind("carrt-m"), PlannerKind::CarrtM);
   EXPECT_EQ(parse_planner_kind("scerrt"), PlannerKind::Scerrt);

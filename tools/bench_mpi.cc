@@ -8,6 +8,7 @@
 #include <string>
 
 #include "carrt/engine/errors.hpp"
+#include "carrt/engine/settings.hpp"
 
 #ifdef CARRT_HAVE_MPI
 #define OMPI_SKIP_MPICXX 1
@@ -70,7 +71,12 @@ int run_checked(const CliOptions& o, const MpiOptions& m) {
     if (m.master_jobs != -1 || m.timeout_s != -1 || !m.test_fail.empty())
       throw InputError("bench: --mpi-master-jobs and --mpi-timeout need --mpi");
   }
-  (void)o;
+  // oneTBB arenas of ~10^5 slots crash on teardown (carrt::kMaxThreads).
+  if (o.run.jobs > kMaxThreads) throw InputError("--jobs: must be <= 1024 (0: all cores)");
+  if (o.threads_per_job > kMaxThreads)
+    throw InputError("--threads-per-job: must be <= 1024 (0: all cores)");
+  if (m.master_jobs > static_cast<int>(kMaxThreads))
+    throw InputError("--mpi-master-jobs: must be <= 1024");
   return -1;
 }
 

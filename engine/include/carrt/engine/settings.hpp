@@ -22,6 +22,12 @@ PlannerKind parse_planner_kind(std::string_view name);
 /// static storage. Thread-safe; O(1).
 std::string_view planner_name(PlannerKind kind);
 
+/// The most worker threads a setting may ask for. More than the machine's cores
+/// only oversubscribes it (oneTBB runs at most its own limit at once), and
+/// Debian 12's oneTBB (2021.8) crashes tearing down an arena of 100 000 slots
+/// (65 536 work), so larger requests are refused as input errors.
+inline constexpr unsigned kMaxThreads = 1024;
+
 /// Everything a solve needs besides the problem: stopping criteria, seed, worker
 /// threads and the RRT* / CARRT* parameters (docs/planners.md lists them all).
 /// Units: seconds (time_limit_s), metres (range, ce_threshold), radians and
@@ -33,7 +39,8 @@ struct PlannerSettings {
   double time_limit_s = 1.0;
   std::uint64_t max_iterations = std::numeric_limits<std::uint64_t>::max();
   std::uint64_t seed = 1;
-  unsigned threads = 0;      // workers growing the trees (and evaluating CE samples); 0 = all cores
+  // Workers growing the trees (and evaluating CE samples); 0 = all cores; <= kMaxThreads.
+  unsigned threads = 0;
   bool record_tree = false;  // copy both trees into PlanResult::tree
   // Per-phase time / calls / items in PlanResult::profile. Off by default: its clock
   // reads cost 3-5 % of a CARRT* solve and ~20 % of RRT's tiny iterations
