@@ -609,6 +609,95 @@ TEST_F(CliErrors, GenRejectsBadOptions) {
                {"--resolution"});
   expect_error(run("gen --seed 5 --name g --obstacles -1 --out-dir " + quoted(dir_.string())),
                {"--obstacles"});
+  expect_error(run("gen --seed 5 --name g --half-size inf --out-dir " + quoted(dir_.string())),
+               {"--half-size"});
+  expect_error(run("gen --seed 5 --name g --length-scale inf --out-dir " + quoted(dir_.string())),
+               {"--length-scale"});
+  expect_error(run("gen --seed 5 --name g --type mechanical_work --height 0 --out-dir " +
+                   quoted(dir_.string())),
+               {"--height"});
+  expect_error(run("gen --seed -1 --name g --out-dir " + quoted(dir_.string())),
+               {"--seed", "non-negative integer"});
+}
+
+// Found by trying options by hand (2026-12-21): each of these ended in
+// "internal error" (exit code 1), wrote outside --out-dir, or ran forever.
+TEST_F(CliErrors, GenNameIsAFileNameInsideOutDir) {
+  for (const char* name : {"../escape", "sub/g", ".", ".."})
+    expect_error(run(std::string("gen --seed 5 --name ") + quoted(name) + " --out-dir " +
+                     quoted((dir_ / "out").string())),
+                 {"--name", "file name"});
+  EXPECT_FALSE(fs::exists(dir_ / "escape.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "escape-cost.csv"));
+}
+TEST_F(CliErrors, GenOutDirThatIsAFile) {
+  write_text(dir_ / "file", "x");
+  expect_error(run("gen --seed 5 --name g --out-dir " + quoted((dir_ / "file").string())),
+               {"cannot create directories", "file"});
+}
+TEST_F(CliErrors, BenchEmptyScenarioPath) {
+  expect_error(run("bench --scenarios '' --planners rrt --seeds 1 --deadlines 0.01 --no-progress "
+                   "--out " +
+                   quoted((dir_ / "b").string())),
+               {"filesystem error"});
+}
+TEST_F(CliErrors, BenchSeedsZero) {
+  // 0 used to mean "the suite's seeds" without a word.
+  expect_error(run("bench --scenarios " + quoted(std::string(CARRT_SCENARIO_DIR) + "/p1o-s2.json") +
+                   " --planners rrt --seeds 0 --deadlines 0.01 --no-progress --out " +
+                   quoted((dir_ / "b").string())),
+               {"--seeds"});
+}
+TEST_F(CliErrors, NegativeOrEmptyUnsignedOptions) {
+  // CLI11 turned "-1" into 2^64 - 1 (seed 18446744073709551615, no iteration limit).
+  expect_error(plan(base_scenario(), flat_csv, "--seed -1"), {"--seed", "non-negative integer"});
+  expect_error(plan(base_scenario(), flat_csv, "--seed ''"), {"--seed", "empty"});
+  expect_error(plan(base_scenario(), flat_csv, "--max-vertices -1"), {"--max-vertices"});
+  expect_error(plan(base_scenario(), flat_csv, "--profile-every -1"), {"--profile-every"});
+  expect_error(run("plan " + quoted((dir_ / "s.json").string()) + " --time 0.2 --iterations -1"),
+               {"--iterations", "non-negative integer"});
+  // The largest seed is still a seed.
+  EXPECT_EQ(plan(base_scenario(), flat_csv, "--seed 18446744073709551615").code, 0);
+}
+TEST_F(CliErrors, TinyRangeForCarrtIsAnError) {
+  // Fragment made ~10^9 points at once: the 0.2 s solve ran until killed.
+  expect_error(plan(base_scenario(), flat_csv, "--range 1e-8"), {"'range'", "diagonal"});
+  expect_error(plan(base_scenario(), flat_csv, "--planner carrt-m --range 1e-10"), {"'range'"});
+  // RRT* has no Fragment: a tiny step is slow progress, not an error.
+  EXPECT_EQ(plan(base_scenario(), flat_csv, "--planner rrtstar --range 1e-10").code, 0);
+}
+TEST_F(CliErrors, HugeCeSizesAreErrors) {
+  // Each of these ran until killed or ended in std::bad_alloc.
+  expect_error(plan(base_scenario(), flat_csv, "--ce-samples 100000000"), {"'ce_samples'"});
+  expect_error(plan(base_scenario(), flat_csv, "--ce-samples 4294967295"), {"'ce_samples'"});
+  expect_error(plan(base_scenario(), flat_csv, "--ce-primitives 4294967295"), {"'ce_primitives'"});
+  expect_error(plan(base_scenario(), flat_csv, "--ce-samples 2000 --ce-primitives 1000"),
+               {"'ce_samples'", "'ce_primitives'"});
+  expect_error(plan(base_scenario(), flat_csv, "--planner scerrt --scerrt-components 4294967295"),
+               {"'scerrt_components'"});
+  expect_error(plan(base_scenario(), flat_csv, "--planner tcerrt --tcerrt-waypoints 4294967295"),
+               {"'tcerrt_waypoints'"});
+}
+TEST_F(CliErrors, WriteErrorsAreReported) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  // The result went nowhere and the CLI said "result: /dev/full", exit code 0.
+  ASSERT_EQ(plan(base_scenario()).code, 0);  // writes s.json and cost.csv
+  expect_error(run("plan " + quoted((dir_ / "s.json").string()) +
+                   " --time 0.2 --iterations 50 --out /dev/full"),
+               {"--out", "/dev/full"});
+  expect_error(run("plan " + quoted((dir_ / "s.json").string()) +
+                   " --time 0.2 --iterations 50 --trace /dev/full"),
+               {"--trace", "/dev/full"});
+  expect_error(run("reference " + quoted(std::string(CARRT_SCENARIO_DIR) + "/p1o-s2.json") +
+                   " --out /dev/full"),
+               {"--out", "/dev/full"});
+}
+TEST_F(CliErrors, RenderTitleTooLong) {
+  write_text(dir_ / "r.json", "{}");
+  expect_error(run("render " + quoted(std::string(CARRT_SCENARIO_DIR) + "/p1o-s2.json") + " " +
+                   quoted((dir_ / "r.json").string()) + " --out " +
+                   quoted((dir_ / "x.png").string()) + " --title " + std::string(501, 'x')),
+               {"--title", "500"});
 }
 
 }  // namespace
@@ -660,6 +749,11 @@ TEST_F(CliErrors, ReferenceRejectsBadSettings) {
   expect_error(run("reference " + scenario + " --neighbourhood 7"), {"neighbourhood"});
   expect_error(run("reference " + scenario + " --spacing -1"), {"spacing"});
   expect_error(run("reference " + scenario + " --threads 100000"), {"'threads'", "<= 1024"});
+  // A lattice of one node: the refinement overflowed near the largest double (a hang).
+  expect_error(run("reference " + scenario + " --spacing 1e308"), {"spacing", "at least 3"});
+  expect_error(run("reference " + scenario + " --spacing 100"), {"spacing", "at least 3"});
+  expect_error(run("reference " + quoted(std::string(CARRT_SCENARIO_DIR) + "/p3-toy-1arm.json")),
+               {"arm scenario", "2-D plane scenarios only"});
   expect_error(run("reference " + quoted((dir_ / "missing.json").string())), {"cannot be read"});
 }
 

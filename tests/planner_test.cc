@@ -272,6 +272,21 @@ TEST(Settings, InvalidValuesAreErrors) {
   bad.threads = kMaxThreads + 1;  // oneTBB crashed tearing down an arena of 10^5 slots
   EXPECT_THROW(plan(s, PlannerKind::CarrtW, bad), InputError);
   EXPECT_THROW(WorkerThreads(100000), InputError);
+  bad = iterations(10);
+  bad.ce_primitives = 1001;
+  EXPECT_THROW(plan(s, PlannerKind::CarrtW, bad), InputError);
+  bad = iterations(10);
+  bad.ce_samples = 1000001;
+  EXPECT_THROW(plan(s, PlannerKind::CarrtW, bad), InputError);
+  bad = iterations(10);
+  bad.ce_samples = 2000;  // x m = 1000 x 2-D: a 32 MB buffer touched at once
+  bad.ce_primitives = 1000;
+  EXPECT_THROW(plan(s, PlannerKind::CarrtW, bad), InputError);
+  EXPECT_NO_THROW(plan(s, PlannerKind::RrtStar, bad));  // no CE buffer
+  bad = iterations(10);
+  bad.range = 1e-8;  // Fragment: ~10^9 points along one CE path
+  EXPECT_THROW(plan(s, PlannerKind::CarrtW, bad), InputError);
+  EXPECT_NO_THROW(plan(s, PlannerKind::RrtStar, bad));
   EXPECT_THROW(parse_planner_kind("rrt-star"), InputError);
   EXPECT_EQ(parse_planner_kind("carrt-m"), PlannerKind::CarrtM);
   EXPECT_EQ(parse_planner_kind("scerrt"), PlannerKind::Scerrt);

@@ -22,6 +22,7 @@
 
 #include "carrt/engine/api.hpp"
 #include "carrt/engine/reference.hpp"
+#include "cli_checks.hpp"
 
 #ifndef CARRT_SCENARIO_DIR
 #define CARRT_SCENARIO_DIR "scenarios"
@@ -675,6 +676,7 @@ namespace {
 void write_file(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary);
   out << text;
+  out.close();  // a full disk shows only when the buffer is flushed
   if (!out) throw InputError("cannot write '" + file.string() + "'");
 }
 
@@ -1198,17 +1200,20 @@ void add_cli_options(CLI::App& sub, CliOptions& o) {
                "Continue the journal in --out: run only the jobs it lacks");
   sub.add_option("--scenarios", o.scenarios, "Scenario files (replace the suite's)");
   sub.add_option("--planners", o.planners, "Planner names (replace the suite's)")->delimiter(',');
-  sub.add_option("--seeds", o.seeds, "Seeds 1..N (replace the suite's)");
+  sub.add_option("--seeds", o.seeds, "Seeds 1..N (replace the suite's)")
+      ->check(CLI::Range(1, 100000));
   sub.add_option("--deadlines", o.deadlines,
                  "Deadlines in seconds, increasing (replace the suite's)")
       ->delimiter(',');
   sub.add_option("--threads-per-job", o.threads_per_job,
                  "Worker threads per solve (default: the suite's, 1)");
-  sub.add_option("--iterations", o.iterations, "Iteration limit per job (0: none; for tests)");
+  sub.add_option("--iterations", o.iterations, "Iteration limit per job (0: none; for tests)")
+      ->check(carrt::cli::non_negative_integer());
   sub.add_option("--scenario-dir", o.scenario_dir,
                  "Where the presets find shared/ and toy-valley.json");
   sub.add_option("--stop-after", o.run.stop_after,
-                 "Stop after N new jobs (exit code 3), as a kill would");
+                 "Stop after N new jobs (exit code 3), as a kill would")
+      ->check(carrt::cli::non_negative_integer());
   sub.add_flag("--no-progress", o.no_progress, "No progress bar on stderr");
 }
 

@@ -20,6 +20,7 @@
 #include "carrt/engine/api.hpp"
 #include "carrt/engine/reference.hpp"
 #include "carrt/kernels/rng.hpp"
+#include "cli_checks.hpp"
 
 extern "C" {
 extern char** environ;  // for posix_spawnp
@@ -62,8 +63,25 @@ struct ReferenceOptions {
 };
 
 // The near-optimal reference cost c_ref and its path.
+/// Writes `text` to `path` and checks that it reached the file (a full disk or
+/// a read-only pseudo-file fails only when the buffer is flushed).
+void write_text_file(const std::string& path, const std::string& text, const char* option) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw carrt::InputError(std::string(option) + ": cannot write '" + path + "'");
+  out << text;
+  out.close();
+  if (!out)
+    throw carrt::InputError(std::string(option) + ": writing '" + path + "' failed (" +
+                            std::strerror(errno) + ")");
+}
+
 int run_reference(const ReferenceOptions& o) {
-  const carrt::PlaneScenario scenario = carrt::load_scenario(o.scenario);
+  const carrt::Scenario any = carrt::load_any_scenario(o.scenario);
+  if (!std::holds_alternative<carrt::PlaneScenario>(any))
+    throw carrt::InputError("reference: '" + o.scenario +
+                            "' is an arm scenario; the reference solver handles 2-D plane "
+                            "scenarios only");
+  const auto& scenario = std::get<carrt::PlaneScenario>(any);
   o.settings.validate();
   const carrt::ReferenceResult r = carrt::reference_solve(scenario, o.settings);
   const bool solved = std::isfinite(r.cost);
@@ -82,11 +100,7 @@ int run_reference(const ReferenceOptions& o) {
   j["path"] = r.path;
   j["trace"] = nlohmann::json::array();
   if (solved) j["trace"].push_back({{"t", r.time_s}, {"iterations", 0}, {"cost", r.cost}});
-  if (!o.out.empty()) {
-    std::ofstream out(o.out);
-    if (!out) throw carrt::InputError("--out: cannot write '" + o.out + "'");
-    out << j.dump(1) << '\n';
-  }
+  if (!o.out.empty()) write_text_file(o.out, j.dump(1) + '\n', "--out");
   if (solved) {
     std::printf("%s: c_ref %.6f (lattice %.6f, %zu nodes, %.2f s)\n", scenario.name.c_str(), r.cost,
                 r.lattice_cost, r.lattice_nodes, r.time_s);
@@ -154,21 +168,11 @@ int run_plan(const PlanOptions& o) {
   s.validate();
   const carrt::PlanResult r = carrt::plan(scenario, kind, s);
   const nlohmann::json j = carrt::result_to_json(r, scenario_name, kind, s);
-  if (!o.out.empty()) {
-    std::ofstream out(o.out);
-    if (!out) throw carrt::InputError("--out: cannot write '" + o.out + "'");
-    out << j.dump(1) << '\n';
-  }
-  if (!o.trace_file.empty()) {
-    std::ofstream out(o.trace_file);
-    if (!out) throw carrt::InputError("--trace: cannot write '" + o.trace_file + "'");
-    out << carrt::trace_to_json(r.phase_trace).dump() << '\n';
-  }
-  if (!o.dump_tree.empty()) {
-    std::ofstream out(o.dump_tree);
-    if (!out) throw carrt::InputError("--dump-tree: cannot write '" + o.dump_tree + "'");
-    out << carrt::tree_to_json(r.tree).dump() << '\n';
-  }
+  if (!o.out.empty()) write_text_file(o.out, j.dump(1) + '\n', "--out");
+  if (!o.trace_file.empty())
+    write_text_file(o.trace_file, carrt::trace_to_json(r.phase_trace).dump() + '\n', "--trace");
+  if (!o.dump_tree.empty())
+    write_text_file(o.dump_tree, carrt::tree_to_json(r.tree).dump() + '\n', "--dump-tree");
   if (!o.quiet) {
     std::printf("scenario %s, planner %s, seed %llu, budget %g s\n", scenario_name.c_str(),
                 o.planner.c_str(), static_cast<unsigned long long>(o.seed), o.time);
@@ -184,12 +188,23 @@ int run_plan(const PlanOptions& o) {
 
 int run_gen(const GenOptions& o) {
   if (o.name.empty()) throw carrt::InputError("--name: required");
+  // The name is a file stem inside --out-dir: '/abs' or '../x' wrote outside it
+  // and left a scenario pointing at a grid that is not where it says.
+  if (o.name.find_first_of("/\\") != std::string::npos || o.name == "." || o.name == ".." ||
+      o.name.size() > 200)
+    throw carrt::InputError(
+        "--name: must be a file name without '/' or '\\' (not '.' or '..'), at most 200 "
+        "characters; use --out-dir for the directory");
   if (o.type != "integral" && o.type != "mechanical_work")
     throw carrt::InputError("--type: expected integral or mechanical_work");
   // Start and goal are drawn 1 from the border and at least half-size apart: below 2 that may never
   // happen.
-  if (!(o.half_size >= 2)) throw carrt::InputError("--half-size: must be >= 2");
-  if (!(o.length_scale > 0)) throw carrt::InputError("--length-scale: must be > 0");
+  if (!(o.half_size >= 2 && o.half_size <= 1e6))
+    throw carrt::InputError("--half-size: must be in [2, 10^6]");
+  if (!(o.length_scale > 0) || !std::isfinite(o.length_scale))
+    throw carrt::InputError("--length-scale: must be finite and > 0");
+  if (o.type == "mechanical_work" && !(o.height > 0 && o.height <= 1e6))
+    throw carrt::InputError("--height: must be in (0, 10^6] (the terrain's height span)");
   if (!(o.resolution > 0) || o.resolution > o.half_size)
     throw carrt::InputError("--resolution: must be in (0, half-size]");
   if (!(2 * o.half_size / o.resolution + 1 <= 5001))
@@ -252,10 +267,7 @@ int run_gen(const GenOptions& o) {
                     {"length_scale", o.length_scale},
                     {"resolution", o.resolution}};
   const auto json_path = std::filesystem::path(o.out_dir) / (o.name + ".json");
-  std::ofstream out(json_path);
-  if (!out) throw carrt::InputError("cannot write '" + json_path.string() + "'");
-  out << j.dump(2) << '\n';
-  out.close();
+  write_text_file(json_path.string(), j.dump(2) + '\n', "--out-dir");
   carrt::load_scenario(json_path);  // what we write must load
   std::printf("%s\n", json_path.string().c_str());
   return 0;
@@ -281,6 +293,9 @@ std::filesystem::path find_render_script(const char* argv0) {
 // Runs `python3 render.py ...` (or $CARRT_PYTHON) without a shell, so no argument
 // needs quoting, and returns its exit status: 0 written, 2 bad input, 3 matplotlib missing.
 int run_render(const RenderOptions& o, const char* argv0) {
+  // matplotlib's rasteriser overflows on a one-line title of ~10^4 characters.
+  if (o.has_title && o.title.size() > 500)
+    throw carrt::InputError("--title: at most 500 characters");
   const std::filesystem::path script = find_render_script(argv0);
   if (script.empty()) {
     std::fprintf(
@@ -339,19 +354,24 @@ int main(int argc, char** argv) {
   plan->add_option("--planner", po.planner, "rrt, rrtstar, carrt-w, carrt-m, scerrt or tcerrt")
       ->capture_default_str();
   plan->add_option("--time", po.time, "Wall-clock budget in seconds (> 0)")->capture_default_str();
-  plan->add_option("--iterations", po.iterations, "Iteration limit (0: none)");
-  plan->add_option("--seed", po.seed, "Random seed")->capture_default_str();
+  plan->add_option("--iterations", po.iterations, "Iteration limit (0: none)")
+      ->check(carrt::cli::non_negative_integer());
+  plan->add_option("--seed", po.seed, "Random seed")
+      ->check(carrt::cli::non_negative_integer())
+      ->capture_default_str();
   plan->add_option("--threads", po.threads,
                    "Worker threads growing the trees (0: all cores; with --iterations the result "
                    "does not depend on it)");
   plan->add_option("--max-vertices", po.settings.max_vertices,
-                   "Cap on |V_e| (0: none); at the cap iterations only rewire existing vertices");
+                   "Cap on |V_e| (0: none); at the cap iterations only rewire existing vertices")
+      ->check(carrt::cli::non_negative_integer());
   plan->add_option("--polish", po.settings.polish,
                    "Share of the budget for refining the best path at the end, in [0, 1) (0: "
                    "off; 2-D scenarios only)")
       ->capture_default_str();
   plan->add_option("--polish-rounds", po.settings.polish_rounds,
                    "At most this many refinement rounds (with --polish)")
+      ->check(carrt::cli::non_negative_integer())
       ->capture_default_str();
   plan->add_option("--out", po.out, "Write the result JSON here");
   plan->add_flag("--quiet", po.quiet, "Print nothing on success");
@@ -359,9 +379,10 @@ int main(int argc, char** argv) {
       "--trace", po.trace_file,
       "Write the phases as a Chrome trace-event JSON file (chrome://tracing, ui.perfetto.dev); "
       "bounded: the first 200 iterations, then at doubling strides");
-  plan->add_option(
-      "--profile-every", po.profile_every,
-      "Add a cumulative profile snapshot every N iterations to the result (\"profile_samples\")");
+  plan->add_option("--profile-every", po.profile_every,
+                   "Add a cumulative profile snapshot every N iterations to the result "
+                   "(\"profile_samples\")")
+      ->check(carrt::cli::non_negative_integer());
   plan->add_flag(
       "--profile", po.profile,
       "Time the phases: per-phase time, calls and items under \"profile\" in the result");
@@ -436,6 +457,7 @@ int main(int argc, char** argv) {
   auto* gen =
       app.add_subcommand("gen", "Write a Gaussian-process scenario (grid CSV + JSON) from a seed");
   gen->add_option("--seed", go.seed, "Random seed of the map, start, goal and obstacles")
+      ->check(carrt::cli::non_negative_integer())
       ->capture_default_str();
   gen->add_option("--name", go.name, "Scenario name (file stem)")->required();
   gen->add_option("--out-dir", go.out_dir, "Output directory")->capture_default_str();
@@ -493,6 +515,11 @@ int main(int argc, char** argv) {
       return run_render(ro, argv[0]);
     }
   } catch (const carrt::InputError& e) {
+    std::fprintf(stderr, "carrt: error: %s\n", e.what());
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // Output directories and paths the user named (gen --out-dir, bench --out ...):
+    // the message carries the path and the system's reason.
     std::fprintf(stderr, "carrt: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

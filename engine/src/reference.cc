@@ -70,6 +70,11 @@ struct Lattice {
   }
 };
 
+std::string format_count(double n) {
+  if (!std::isfinite(n) || n > 1e18) return "more than 1e18";
+  return std::to_string(static_cast<unsigned long long>(n));
+}
+
 Lattice make_lattice(const PlaneScenario& s, double h) {
   // Whole steps from the start to each side of the bounds; the tiny slack keeps a
   // node that lands on the boundary up to rounding (validity is checked later).
@@ -77,9 +82,16 @@ Lattice make_lattice(const PlaneScenario& s, double h) {
   const double left = steps(s.start[0] - s.lo[0]), right = steps(s.hi[0] - s.start[0]);
   const double down = steps(s.start[1] - s.lo[1]), up = steps(s.hi[1] - s.start[1]);
   const double nx = left + right + 1, ny = down + up + 1;
+  // Fewer nodes would leave the lattice no room to route at all, and a spacing
+  // near the largest double overflowed in the refinement (a hang).
+  if (nx < 3 || ny < 3)
+    throw InputError("reference setting 'spacing': the lattice would have " +
+                     std::to_string(static_cast<long long>(nx)) + " x " +
+                     std::to_string(static_cast<long long>(ny)) +
+                     " points (at least 3 along each axis); use a finer spacing");
   if (nx * ny > kMaxLatticeNodes)
     throw InputError("reference setting 'spacing': the lattice would have " +
-                     std::to_string(nx * ny) + " points (more than 2.5e7); use a coarser spacing");
+                     format_count(nx * ny) + " points (more than 2.5e7); use a coarser spacing");
   return {s.start,
           h,
           static_cast<int>(nx),

@@ -200,6 +200,8 @@ void write_grid_csv(const std::filesystem::path& file, const kernels::Grid2& gri
     }
     out << '\n';
   }
+  out.close();  // a full disk shows only when the buffer is flushed
+  if (!out) throw InputError("writing grid file '" + file.string() + "' failed");
 }
 
 kernels::Grid2 gaussian_process_grid(std::uint64_t seed, double length_scale, double resolution,

@@ -51,11 +51,15 @@ void PlannerSettings::validate() const {
   require(goal_bias >= 0 && goal_bias < 1, "goal_bias", "must be in [0, 1)");
   require(std::isfinite(ce_threshold) && ce_threshold > range, "ce_threshold",
           "(eta) must be > range (rho)");
-  require(ce_primitives >= 1, "ce_primitives", "(m) must be >= 1");
+  // Upper bounds keep one CE iteration's single, uninterruptible steps (the
+  // straight line's ranking, a refit) short; the paper uses m <= 6. The sample
+  // buffer (N_t x m x dim) is bounded by Planner, which knows dim.
+  require(ce_primitives >= 1 && ce_primitives <= 1000, "ce_primitives", "(m) must be in [1, 1000]");
   require(ce_elite_near > 0 && ce_elite_near <= 1, "ce_elite_near", "(eta_a) must be in (0, 1]");
   require(ce_elite > 0 && ce_elite <= ce_elite_near, "ce_elite", "(eta_b) must be in (0, eta_a]");
   require(ce_samples >= 2 && ce_elite * ce_samples >= 2, "ce_samples",
           "(N_t) must give eta_b N_t >= 2");
+  require(ce_samples <= 1000000, "ce_samples", "(N_t) must be <= 1000000");
   require(ce_iterations >= 1, "ce_iterations", "must be >= 1");
   require(std::isfinite(ce_init_sigma) && ce_init_sigma > 0, "ce_init_sigma", "must be > 0");
   require(std::isfinite(ce_min_sigma) && ce_min_sigma > 0, "ce_min_sigma", "must be > 0");
@@ -79,9 +83,12 @@ void PlannerSettings::validate() const {
           "(alpha) must be in (0, 1]");
   require(std::isfinite(ce_sampling_min_sigma) && ce_sampling_min_sigma > 0,
           "ce_sampling_min_sigma", "must be > 0");
-  require(ce_sampling_archive >= 1, "ce_sampling_archive", "must be >= 1");
-  require(scerrt_components >= 1, "scerrt_components", "must be >= 1");
-  require(tcerrt_waypoints >= 1, "tcerrt_waypoints", "must be >= 1");
+  require(ce_sampling_archive >= 1 && ce_sampling_archive <= 100000, "ce_sampling_archive",
+          "must be in [1, 100000]");
+  require(scerrt_components >= 1 && scerrt_components <= 1000, "scerrt_components",
+          "must be in [1, 1000]");
+  require(tcerrt_waypoints >= 1 && tcerrt_waypoints <= 1000, "tcerrt_waypoints",
+          "must be in [1, 1000]");
 }
 
 }  // namespace carrt

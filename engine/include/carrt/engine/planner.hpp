@@ -126,6 +126,23 @@ class Planner {
       throw InputError("planner 'carrt-m' needs a unicycle robot in the plane");
     if (s_.polish > 0 && !kCanPolish)
       throw InputError("planner setting 'polish' needs a 2-D scenario (it refines planar paths)");
+    if (carrt() && static_cast<double>(s_.ce_samples) * s_.ce_primitives * D > 2e6)
+      // Allocating and touching the buffer cannot be interrupted: 2e6 doubles
+      // (16 MB) take ~10 ms; N_t = 1000, m = 1000 on a 10-D arm took 0.2 s.
+      throw InputError(
+          "planner settings 'ce_samples' (N_t) x 'ce_primitives' (m) x the state dimension must "
+          "be <= 2 000 000 (the CE sample buffer)");
+    if (carrt()) {
+      // Fragment inserts a vertex every rho along a CE path, at once: a rho of
+      // 1e-8 of the map made ~10^9 points (memory, no deadline check between).
+      double diagonal2 = 0;
+      for (int a = 0; a < D; ++a)
+        diagonal2 += (problem_.hi[a] - problem_.lo[a]) * (problem_.hi[a] - problem_.lo[a]);
+      if (!(s_.range >= 1e-4 * std::sqrt(diagonal2)))
+        throw InputError(
+            "planner setting 'range' (rho) must be >= 1e-4 of the space's diagonal for CARRT* "
+            "(Fragment inserts a vertex every rho along a CE path)");
+    }
     ce_ = make_ce_sampler<D>(kind_, s_, &problem_.lo[0], &problem_.hi[0]);  // SCERRT* / TCERRT*
     constexpr double d = D;
     const double zeta = std::pow(std::numbers::pi, d / 2) / std::tgamma(d / 2 + 1);
