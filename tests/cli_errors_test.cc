@@ -635,11 +635,17 @@ TEST_F(CliErrors, GenOutDirThatIsAFile) {
   expect_error(run("gen --seed 5 --name g --out-dir " + quoted((dir_ / "file").string())),
                {"cannot create directories", "file"});
 }
-TEST_F(CliErrors, BenchEmptyScenarioPath) {
+TEST_F(CliErrors, BenchEmptyScenarioPathOrOutUnderAFile) {
   expect_error(run("bench --scenarios '' --planners rrt --seeds 1 --deadlines 0.01 --no-progress "
                    "--out " +
                    quoted((dir_ / "b").string())),
-               {"filesystem error"});
+               {"--scenarios", "empty"});
+  // A directory given where the bench writes a file: a filesystem error, exit code 2.
+  write_text(dir_ / "plain", "x");
+  expect_error(run("bench --scenarios " + quoted(std::string(CARRT_SCENARIO_DIR) + "/p1o-s2.json") +
+                   " --planners rrt --seeds 1 --deadlines 0.01 --no-progress --out " +
+                   quoted((dir_ / "plain" / "b").string())),
+               {"plain"});
 }
 TEST_F(CliErrors, BenchSeedsZero) {
   // 0 used to mean "the suite's seeds" without a word.

@@ -60,7 +60,8 @@ namespace {
 
 int run_checked(const CliOptions& o, const MpiOptions& m) {
   if (m.master_jobs < -1) throw InputError("--mpi-master-jobs: must be >= 0");
-  if (m.timeout_s < 0 && m.timeout_s != -1) throw InputError("--mpi-timeout: must be >= 0 seconds");
+  if (!(m.timeout_s >= 0) && m.timeout_s != -1)  // NaN too
+    throw InputError("--mpi-timeout: must be >= 0 seconds");
   if (!m.mpi) {
     const int n = launcher_world_size();
     if (n > 1)

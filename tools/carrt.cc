@@ -497,6 +497,12 @@ int main(int argc, char** argv) {
   carrt::bench::add_mpi_cli_options(*bench, bmo);
   bench->footer(
       "Exit codes: 0 done, 2 bad input, 3 stopped early (--stop-after; continue with --resume).");
+  // CLI11 2.1 reads an empty value as 0 (numbers) or as "not given" (paths: `--out ''`
+  // wrote nothing, without a word). It drops empty list entries (`--deadlines 0.1,,1`)
+  // before any check sees them; that one is harmless.
+  for (auto* sub : {plan, reference, gen, render, bench})
+    for (auto* opt : sub->get_options())
+      if (opt->get_type_size() > 0 && opt != title_opt) opt->check(carrt::cli::non_empty());
 
   try {
     app.parse(argc, argv);

@@ -19,4 +19,13 @@ inline CLI::Validator non_negative_integer() {
       "UINT");
 }
 
+/// For every option that takes a value (each entry of a list option).
+inline CLI::Validator non_empty() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        return value.empty() ? "an empty value is not allowed" : "";
+      },
+      "");
+}
+
 }  // namespace carrt::cli

@@ -302,7 +302,8 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
   const std::string stype = string_field(space, "space", "type");
   check_keys(space, "space", {"type", "bounds"});
   if (stype != "plane")
-    fail_field("space.type", "unknown space type '" + stype + "' (expected \"plane\")");
+    fail_field("space.type", "unknown space type '" + stype +
+                                 "' (expected \"plane\", or \"nao_arms\" for arm scenarios)");
   double b[2][2];
   bounds2(require(space, "space", "bounds"), "space.bounds", b);
   s.lo[0] = b[0][0];
