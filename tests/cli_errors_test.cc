@@ -672,6 +672,33 @@ TEST_F(CliErrors, TinyRangeForCarrtIsAnError) {
   // RRT* has no Fragment: a tiny step is slow progress, not an error.
   EXPECT_EQ(plan(base_scenario(), flat_csv, "--planner rrtstar --range 1e-10").code, 0);
 }
+TEST_F(CliErrors, UnicycleRolloutsTooLongForTheMap) {
+  // A 10^7 m map at 2 m/s and dt = 0.01 s: one CARRT*(M) rollout ran ~10^9 steps
+  // with no deadline check inside (a 10^12 m map never returned).
+  json s = base_scenario();
+  s["space"]["bounds"] = {{0.0, 1e7}, {0.0, 1e7}};
+  s["start"] = {1e6, 1e6};
+  s["goal"] = {{"center", {9e6, 9e6}}, {"radius", 1e5}};
+  s["cost"]["map"] = {{"file", "cost.csv"}, {"bounds", {{0.0, 1e7}, {0.0, 1e7}}}};
+  expect_error(plan(s, flat_csv, "--planner carrt-m --range 1e5 --ce-threshold 6e5"),
+               {"carrt-m", "robot.dt"});
+  EXPECT_EQ(plan(s, flat_csv, "--planner carrt-w --range 1e5 --ce-threshold 6e5").code, 0);
+  s["robot"]["dt"] = 1000.0;  // coarse steps make it plannable
+  EXPECT_EQ(plan(s, flat_csv, "--planner carrt-m --range 1e5 --ce-threshold 6e5").code, 0);
+}
+TEST_F(CliErrors, MapCellsTooSmallForTheSpace) {
+  // Map bounds of 1e-9 in the 10 m space: carrt-w's exact polyline costs walked
+  // ~10^10 clamped cells and never returned.
+  expect_scenario_error(
+      [](json& s) {
+        s["cost"]["map"]["bounds"] = {{0.0, 1e-9}, {0.0, 1e-9}};
+      },
+      {"'cost.map'", "cells too small"});
+  // 10^4 cells across is fine.
+  json s = base_scenario();
+  s["cost"]["map"]["bounds"] = {{0.0, 2e-3}, {0.0, 2e-3}};
+  EXPECT_EQ(plan(s).code, 0);
+}
 TEST_F(CliErrors, HugeCeSizesAreErrors) {
   // Each of these ran until killed or ended in std::bad_alloc.
   expect_error(plan(base_scenario(), flat_csv, "--ce-samples 100000000"), {"'ce_samples'"});

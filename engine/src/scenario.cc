@@ -288,6 +288,14 @@ void PlaneScenario::validate() const {
   if (cost_type == CostType::Integral)
     for (double v : map->values)
       if (v < 0) fail_field("cost.map", "cost map holds a negative value");
+  // Exact edge costs visit every cell a segment crosses, and the grid's cells go on
+  // (clamped) outside its bounds: map bounds of 1e-9 in a 30 m space made one CE
+  // ranking cross ~10^10 cells, and carrt-w never returned.
+  const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1]);
+  if (!(diagonal / std::min(map->hx(), map->hy()) <= kMaxCellsAcross))
+    fail_field("cost.map",
+               "cells too small for the space: a path across space.bounds would cross more than "
+               "1e5 cells (coarsen the map, or use bounds closer to the map's)");
 }
 
 PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& base_dir) {

@@ -142,6 +142,15 @@ class Planner {
         throw InputError(
             "planner setting 'range' (rho) must be >= 1e-4 of the space's diagonal for CARRT* "
             "(Fragment inserts a vertex every rho along a CE path)");
+      if constexpr (kHasUnicycle) {
+        // A rollout is integrated step by step with no deadline check inside: on a
+        // 10^12 m map at the default 2 m/s and 0.01 s one took ~10^13 steps.
+        const double steps = std::sqrt(diagonal2) / (problem_.robot.speed * problem_.robot.dt);
+        if (kind_ == PlannerKind::CarrtM && !(steps <= 1e5))
+          throw InputError(
+              "planner 'carrt-m': crossing the space's diagonal takes more than 100 000 unicycle "
+              "steps of robot.speed x robot.dt; raise robot.dt or robot.speed");
+      }
     }
     ce_ = make_ce_sampler<D>(kind_, s_, &problem_.lo[0], &problem_.hi[0]);  // SCERRT* / TCERRT*
     constexpr double d = D;

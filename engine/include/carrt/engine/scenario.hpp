@@ -92,5 +92,8 @@ inline constexpr std::uint64_t kMaxGridFileBytes = 1ull << 30;   // bytes read f
 inline constexpr std::size_t kMaxScenarioFileBytes = 64u << 20;  // bytes of one scenario JSON file
 inline constexpr std::size_t kMaxObstacles = 10'000;             // boxes + circles
 inline constexpr double kMaxMagnitude = 1e15;                    // |number| in a scenario or map
+// space.bounds' diagonal over the map's smallest cell: exact edge costs visit every
+// cell a segment crosses (the shipped maps: ~420; a 5001-point map over its space: ~7100).
+inline constexpr double kMaxCellsAcross = 1e5;
 
 }  // namespace carrt
