@@ -73,9 +73,9 @@ int run_checked(const CliOptions& o, const MpiOptions& m) {
       throw InputError("bench: --mpi-master-jobs and --mpi-timeout need --mpi");
   }
   // oneTBB arenas of ~10^5 slots crash on teardown (carrt::kMaxThreads).
-  if (o.run.jobs > kMaxThreads) throw InputError("--jobs: must be <= 1024 (0: all cores)");
+  if (o.run.jobs > kMaxThreads) throw InputError(std::string("--jobs: ") + kMaxThreadsRule);
   if (o.threads_per_job > kMaxThreads)
-    throw InputError("--threads-per-job: must be <= 1024 (0: all cores)");
+    throw InputError(std::string("--threads-per-job: ") + kMaxThreadsRule);
   if (m.master_jobs > static_cast<int>(kMaxThreads))
     throw InputError("--mpi-master-jobs: must be <= 1024");
   return -1;

@@ -267,7 +267,7 @@ Suite parse_suite(const json& j, const fs::path& base_dir) {
   }
   if (j.contains("threads_per_job")) {
     const std::uint64_t t = get_uint(j["threads_per_job"], "threads_per_job");
-    if (t > 1024) fail("threads_per_job", "must be <= 1024 (0: all cores)");
+    if (t > kMaxThreads) fail("threads_per_job", kMaxThreadsRule);
     s.threads_per_job = static_cast<unsigned>(t);
   }
   if (j.contains("max_iterations"))

@@ -148,7 +148,7 @@ int run_plan(const PlanOptions& o) {
   if (!(o.time > 0) || !std::isfinite(o.time))
     throw carrt::InputError("--time: must be finite and > 0 seconds");
   if (o.threads > carrt::kMaxThreads)
-    throw carrt::InputError("--threads: must be <= 1024 (0: all cores)");
+    throw carrt::InputError(std::string("--threads: ") + carrt::kMaxThreadsRule);
   // The task runtime's one-time start belongs to the process, not to the solve:
   // started before the scenario is read, it stays out of the budget, as in an
   // application that plans repeatedly (docs/parallel.md).

@@ -22,7 +22,7 @@ struct WorkerThreads::Impl {
 };
 
 WorkerThreads::WorkerThreads(unsigned threads) {
-  if (threads > kMaxThreads) throw InputError("worker threads: must be <= 1024 (0: all cores)");
+  if (threads > kMaxThreads) throw InputError(std::string("worker threads: ") + kMaxThreadsRule);
   if (threads == 1) return;
   impl_ = std::make_unique<Impl>();
   impl_->arena.initialize(threads == 0 ? tbb::task_arena::automatic : static_cast<int>(threads));

@@ -32,7 +32,7 @@ void ReferenceSettings::validate() const {
     throw InputError("reference setting 'neighbourhood' must be 8, 16 or 32");
   if (refine_rounds < 0) throw InputError("reference setting 'refine_rounds' must be >= 0");
   if (threads > kMaxThreads)
-    throw InputError("reference setting 'threads' must be <= 1024 (0: all cores)");
+    throw InputError(std::string("reference setting 'threads' ") + kMaxThreadsRule);
 }
 
 namespace {

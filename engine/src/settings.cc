@@ -44,7 +44,7 @@ void require(bool ok, const char* name, const char* rule) {
 void PlannerSettings::validate() const {
   require(std::isfinite(time_limit_s) && time_limit_s > 0, "time_limit_s",
           "must be finite and > 0 seconds");
-  require(threads <= kMaxThreads, "threads", "must be <= 1024 (0: all cores)");
+  require(threads <= kMaxThreads, "threads", kMaxThreadsRule);
   require(max_iterations > 0, "max_iterations", "must be > 0");
   require(std::isfinite(range) && range > 0, "range", "must be > 0");
   require(std::isfinite(rewire_factor) && rewire_factor > 0, "rewire_factor", "must be > 0");

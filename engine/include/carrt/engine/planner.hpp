@@ -127,8 +127,9 @@ class Planner {
     if (s_.polish > 0 && !kCanPolish)
       throw InputError("planner setting 'polish' needs a 2-D scenario (it refines planar paths)");
     if (carrt() && static_cast<double>(s_.ce_samples) * s_.ce_primitives * D > 2e6)
-      // Allocating and touching the buffer cannot be interrupted: 2e6 doubles
-      // (16 MB) take ~10 ms; N_t = 1000, m = 1000 on a 10-D arm took 0.2 s.
+      // Allocating and touching the buffer cannot be interrupted: N_t = 1000,
+      // m = 1000 on a 10-D arm took 0.2 s of a 0.05 s budget; at the cap
+      // (N_t = 10^6, m = 1, 2-D) a 0.05 s solve returned after 0.065 s.
       throw InputError(
           "planner settings 'ce_samples' (N_t) x 'ce_primitives' (m) x the state dimension must "
           "be <= 2 000 000 (the CE sample buffer)");

@@ -27,6 +27,8 @@ std::string_view planner_name(PlannerKind kind);
 /// Debian 12's oneTBB (2021.8) crashes tearing down an arena of 100 000 slots
 /// (65 536 work), so larger requests are refused as input errors.
 inline constexpr unsigned kMaxThreads = 1024;
+/// The rule every thread-count error states, after the option or setting it names.
+inline constexpr const char* kMaxThreadsRule = "must be <= 1024 (0: all cores)";
 
 /// Everything a solve needs besides the problem: stopping criteria, seed, worker
 /// threads and the RRT* / CARRT* parameters (docs/planners.md lists them all).
