@@ -134,22 +134,24 @@ TEST(MechanicalWork, DirectionMatters) {
 
 TEST(MechanicalWork, CentimetreStepsAreConvergedWithinOnePercent) {
   const Grid2 g = random_grid(13, 31);
-  kernels::MechanicalWorkParams coarse, fine;
-  fine.max_step = 1e-4;
+  kernels::MechanicalWorkParams p;  // max_step 0.01
   kernels::Rng rng(2);
   for (int t = 0; t < 50; ++t) {
     const double a[2] = {rng.uniform(-3, 3), rng.uniform(-3, 3)};
     const double b[2] = {rng.uniform(-3, 3), rng.uniform(-3, 3)};
-    const double c = kernels::mechanical_work_segment(g, coarse, a, b);
-    const double f = kernels::mechanical_work_segment(g, fine, a, b);
-    EXPECT_NEAR(c, f, 0.01 * f);
+    const double exact = kernels::mechanical_work_segment(g, p, a, b);
+    EXPECT_NEAR(kernels::mechanical_work_segment_sampled(g, p, a, b), exact, 0.01 * exact);
   }
 }
 
-// The rises from each cell's quadratic against two bilinear lookups per step, on
-// a non-square map, with segments that leave the map, run along grid lines,
-// pass through grid nodes, or are shorter than one step.
-TEST(MechanicalWork, QuadraticRisesMatchSampledReference) {
+// The exact kernel is the limit of the stepped reference: finer steps approach
+// it from below (the positive part does not add over coarse steps), and 0.1 mm
+// steps agree to ~1e-6. On a non-square map, with segments that leave the map,
+// run along grid lines, pass through grid nodes, or are shorter than one step;
+// with the default parameters (the energy rate changes sign at slope ~-0.001),
+// more friction, a drag above m g (it never changes sign) and a drag just
+// below it (the sign changes at a slope the map has).
+TEST(MechanicalWork, ExactKernelIsTheLimitOfFinerSteps) {
   Grid2 g;
   g.rows = 23;
   g.cols = 37;
@@ -160,7 +162,7 @@ TEST(MechanicalWork, QuadraticRisesMatchSampledReference) {
   kernels::Rng rng(41);
   for (std::size_t i = 0; i < g.rows * g.cols; ++i) g.values.push_back(rng.uniform(-0.4, 0.6));
   std::vector<std::array<double, 4>> segs;
-  for (int t = 0; t < 300; ++t)
+  for (int t = 0; t < 60; ++t)
     segs.push_back(
         {rng.uniform(-4, 5), rng.uniform(-3, 3.5), rng.uniform(-4, 5), rng.uniform(-3, 3.5)});
   const double hx = g.hx(), hy = g.hy();
@@ -170,18 +172,48 @@ TEST(MechanicalWork, QuadraticRisesMatchSampledReference) {
   segs.push_back({0.1, 0.2, 0.1 + 3e-3, 0.2 - 2e-3});    // shorter than a step
   segs.push_back({0.1, 0.2, 0.1, 0.2});                  // empty
   segs.push_back({-9, -9, 9, 9});                        // mostly off the map
-  for (kernels::MechanicalWorkParams p : {kernels::MechanicalWorkParams{}, [] {
-                                            kernels::MechanicalWorkParams q;
-                                            q.max_step = 0.037;
-                                            q.mu = 0.05;
-                                            return q;
-                                          }()}) {
+  std::vector<kernels::MechanicalWorkParams> params(4);
+  params[1].mu = 0.05;
+  params[2].mass = 0.01;  // m g = 0.098 N against a drag of 0.53 N: always climbing
+  params[2].cd = 2.5;
+  params[3].mass = 0.06;  // m g = 0.59 N, drag 0.53 N, no friction: q = 0 at slope -2.08
+  params[3].cd = 2.5;
+  params[3].mu = 0.0;
+  for (const auto& p : params) {
     for (const auto& s4 : segs) {
       const double a[2] = {s4[0], s4[1]}, b[2] = {s4[2], s4[3]};
-      const double ref = kernels::mechanical_work_segment_sampled(g, p, a, b);
-      EXPECT_NEAR(kernels::mechanical_work_segment(g, p, a, b), ref, 1e-9 * ref + 1e-12)
+      const double exact = kernels::mechanical_work_segment(g, p, a, b);
+      double previous = 0.0;
+      for (const double step : {1e-2, 1e-3, 1e-4}) {
+        kernels::MechanicalWorkParams q = p;
+        q.max_step = step;
+        const double stepped = kernels::mechanical_work_segment_sampled(g, q, a, b);
+        EXPECT_LE(stepped, exact * (1 + 1e-9) + 1e-15) << step;
+        EXPECT_GE(stepped, previous * (1 - 1e-9) - 1e-15) << step;  // finer is closer
+        previous = stepped;
+      }
+      EXPECT_NEAR(previous, exact, 1e-6 * exact + 1e-12)
           << a[0] << "," << a[1] << " -> " << b[0] << "," << b[1];
     }
+  }
+}
+
+// Heights alternating +-1e15 between neighbouring nodes: 1 cm steps
+// underestimated the climb here by several per cent (docs/hardening.md); the
+// exact kernel agrees with 1 um steps.
+TEST(MechanicalWork, ExactOnExtremeAlternatingTerrain) {
+  const Grid2 g = test::grid_from(11, 11, -1, 1, [](double x, double y) {
+    const long k = std::lround((x + 1) * 5) + std::lround((y + 1) * 5);
+    return k % 2 == 0 ? 1e15 : -1e15;
+  });
+  kernels::MechanicalWorkParams p, fine;
+  fine.max_step = 1e-6;
+  kernels::Rng rng(7);
+  for (int t = 0; t < 5; ++t) {
+    const double a[2] = {rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    const double b[2] = {rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    const double exact = kernels::mechanical_work_segment(g, p, a, b);
+    EXPECT_NEAR(kernels::mechanical_work_segment_sampled(g, fine, a, b), exact, 1e-6 * exact);
   }
 }
 

@@ -17,10 +17,12 @@ with nothing but the Python standard library, and checks the result:
 Cost definitions (bilinear grid, clamped to the edge outside its bounds):
   integral         J = integral of C(p) ds + epsilon * length, by composite
                    Simpson with steps of at most 1e-3;
-  mechanical_work  the fine limit of the step sum, approximated here with
-                   n = ceil(len / 1e-3) equal steps per segment (the engine
-                   uses steps of at most 0.01 aligned to grid lines);
-                   a step costs max(0, m g dh + mu m g ds + 0.5 rho area cd v^2 ds3)
+  mechanical_work  the fine limit of the step sum (the engine computes it
+                   exactly, in closed form per grid cell), approximated here
+                   by cutting each segment where it crosses a grid line (the
+                   bilinear map has a kink there) and each piece into equal
+                   steps of at most 1e-3; a step costs
+                   max(0, m g dh + mu m g ds + 0.5 rho area cd v^2 ds3)
                    + epsilon ds, g = 9.81, ds3 = sqrt(ds^2 + dh^2).
 
 Arm scenarios ("space": {"type": "nao_arms"}, docs/arm.md) are checked with
@@ -325,28 +327,45 @@ def integral_segment(s, a, b):
     return acc * (length / n) / 3.0 + s.epsilon * length
 
 
+def grid_crossings(g, a, b):
+    """Parameters t in (0, 1) where a + t (b - a) crosses a grid line inside the map."""
+    ts = []
+    for lo, hi, n, p, q in ((g.xmin, g.xmax, g.nc, a[0], b[0]), (g.ymin, g.ymax, g.nr, a[1], b[1])):
+        d = q - p
+        if d == 0.0:
+            continue
+        h = (hi - lo) / (n - 1)
+        for k in range(n):
+            t = (lo + k * h - p) / d
+            if 0.0 < t < 1.0:
+                ts.append(t)
+    return sorted(ts)
+
+
 def work_segment(s, a, b):
     length = math.hypot(b[0] - a[0], b[1] - a[1])
     if length == 0.0:
         return 0.0
-    n = int(math.ceil(length / WORK_MAX_STEP))
-    ds = length / n
     dx, dy = b[0] - a[0], b[1] - a[1]
     mg = s.mass * GRAVITY
     drag = 0.5 * s.rho * s.area * s.cd * s.speed * s.speed
     f = s.grid.sample
-    h_prev = f(a[0], a[1])
+    cuts = [0.0] + grid_crossings(s.grid, a, b) + [1.0]
     total = 0.0
-    for k in range(1, n + 1):
-        if k == n:
-            h = f(b[0], b[1])
-        else:
-            t = k / n
-            h = f(a[0] + t * dx, a[1] + t * dy)
-        dh = h - h_prev
-        de = mg * dh + s.mu * mg * ds + drag * math.sqrt(ds * ds + dh * dh)
-        total += max(0.0, de) + s.epsilon * ds
-        h_prev = h
+    h_prev = f(a[0], a[1])
+    for t0, t1 in zip(cuts, cuts[1:]):
+        piece = (t1 - t0) * length
+        if piece <= 0.0:
+            continue
+        n = max(1, int(math.ceil(piece / WORK_MAX_STEP)))
+        ds = piece / n
+        for k in range(1, n + 1):
+            t = t1 if k == n else t0 + (t1 - t0) * k / n
+            h = f(b[0], b[1]) if t >= 1.0 else f(a[0] + t * dx, a[1] + t * dy)
+            dh = h - h_prev
+            de = mg * dh + s.mu * mg * ds + drag * math.sqrt(ds * ds + dh * dh)
+            total += max(0.0, de) + s.epsilon * ds
+            h_prev = h
     return total
 
 

@@ -191,52 +191,22 @@ double mechanical_work_segment_sampled(const Grid2& height, const MechanicalWork
 }
 
 namespace {
-// Steps of one segment waiting for their step costs: the cell walk fills it with
-// (dh, ds) pairs, the SIMD flush evaluates whole batches of them. Zero padding
-// costs exactly 0, so a partial batch needs no mask.
-class StepBuffer {
- public:
-  explicit StepBuffer(const MechanicalWorkParams& p) : p_(p) {}
-  // n steps of length ds whose rises are alpha, alpha + beta, ..., alpha + (n-1) beta.
-  void append(double alpha, double beta, double ds, std::size_t n) {
-    std::size_t k0 = 0;
-    while (k0 < n) {
-      const std::size_t take = std::min(n - k0, kSize - used_);
-      double* dh = &dh_[used_];
-      double* dsp = &ds_[used_];
-      for (std::size_t k = 0; k < take; ++k) {
-        dh[k] = alpha + beta * static_cast<double>(k0 + k);
-        dsp[k] = ds;
-      }
-      used_ += take;
-      k0 += take;
-      if (used_ == kSize) flush();
-    }
+// The mean of sqrt(1 + u^2) over u in [u0, u1]: the 3-D length of a piece per
+// unit of horizontal length when the slope u runs linearly from u0 to u1.
+// (|u| stays far below 1e150, so 1 + u^2 cannot overflow: heights are <= 1e15.)
+inline double mean_secant(double u0, double u1) {
+  const double du = u1 - u0, mid = 0.5 * (u0 + u1);
+  const double s2 = 1.0 + mid * mid, s = std::sqrt(s2);
+  if (std::fabs(du) < 0.05 * s) {
+    // The closed form below would subtract two nearly equal values here. The
+    // mean of an analytic f over [mid - du/2, mid + du/2] is f + f'' du^2 / 24
+    // + O(du^4); f'' = 1 / s^3, and the next term is below 4e-9 relative.
+    return s + du * du / (24.0 * s * s2);
   }
-  double total() {
-    flush();
-    return sum_;
-  }
-
- private:
-  static constexpr std::size_t kSize = 32 * simd::kLanes;
-  void flush() {
-    if (used_ == 0) return;
-    const std::size_t padded = (used_ + simd::kLanes - 1) / simd::kLanes * simd::kLanes;
-    for (std::size_t i = used_; i < padded; ++i) dh_[i] = ds_[i] = 0.0;
-    simd::Batch acc(0.0);
-    for (std::size_t i = 0; i < padded; i += simd::kLanes)
-      acc = acc + mechanical_work_step(p_, simd::load(&ds_[i]), simd::load(&dh_[i]));
-    alignas(64) std::array<double, simd::kLanes> lanes{};
-    simd::store(acc, lanes.data());
-    for (const double v : lanes) sum_ += v;
-    used_ = 0;
-  }
-  const MechanicalWorkParams& p_;
-  std::size_t used_ = 0;
-  double sum_ = 0.0;
-  alignas(64) std::array<double, kSize> dh_, ds_;
-};
+  // The antiderivative of sqrt(1 + u^2) is (u sqrt(1 + u^2) + asinh u) / 2.
+  const auto g = [](double u) { return 0.5 * (u * std::sqrt(1.0 + u * u) + std::asinh(u)); };
+  return (g(u1) - g(u0)) / du;
+}
 }  // namespace
 
 double mechanical_work_segment(const Grid2& height, const MechanicalWorkParams& p,
@@ -246,21 +216,63 @@ double mechanical_work_segment(const Grid2& height, const MechanicalWorkParams& 
   if (length == 0.0) return 0.0;
   const double inv_hx = static_cast<double>(height.cols - 1) / (height.xmax - height.xmin);
   const double inv_hy = static_cast<double>(height.rows - 1) / (height.ymax - height.ymin);
-  StepBuffer steps(p);
-  // The same steps as mechanical_work_segment_sampled. Inside one cell piece the
-  // height along the line is h(t) = c0 + c1 t + c2 t^2 (see line_integral_exact),
-  // so the rise of step k (t_k = t0 + k dt) is dt (c1 + c2 (2 t0 + (2k - 1) dt)),
-  // linear in k: no bilinear lookups, and no cancellation of two nearly equal
-  // heights either.
+  const double mg = p.mass * MechanicalWorkParams::kGravity, drag = p.drag_force();
+  const double inv_length = 1.0 / length;
+  // The energy rate per horizontal metre at slope u is
+  // q(u) = mg (u + mu) + F sqrt(1 + u^2), with F >= 0 the drag.
+  const auto climbing = [&](double u) {
+    return u + p.mu >= 0.0 ? mg * (u + p.mu) + drag > 0.0
+                           : mg * (u + p.mu) + drag * std::sqrt(1.0 + u * u) > 0.0;
+  };
+  // The slopes where q changes sign (at most two; squaring q = 0 gives
+  // (mg^2 - F^2) u^2 + 2 mg^2 mu u + mg^2 mu^2 - F^2 = 0, whose discriminant is
+  // 4 F^2 (mg^2 (1 + mu^2) - F^2)). A root that squaring added only splits a
+  // piece where the sign does not change, which costs nothing.
+  std::array<double, 2> roots{};
+  std::size_t n_roots = 0;
+  {
+    const double m2 = mg * mg, f2 = drag * drag, disc = m2 * (1.0 + p.mu * p.mu) - f2;
+    const double lead = m2 - f2;
+    if (disc >= 0.0 && lead != 0.0) {
+      const double w = drag * std::sqrt(disc);
+      roots = {(-m2 * p.mu - w) / lead, (-m2 * p.mu + w) / lead};
+      n_roots = 2;
+    } else if (lead == 0.0 && p.mu != 0.0) {  // mg = F: the one root of a linear equation
+      roots[0] = -(m2 * p.mu * p.mu - f2) / (2.0 * m2 * p.mu);
+      n_roots = 1;
+    }
+  }
+  double work = 0.0;
+  // Inside one cell piece the height along the line is h(t) = c0 + c1 t + c2 t^2
+  // (see line_integral_exact), so the slope u(t) = (c1 + 2 c2 t) / length is
+  // linear in t: cut the piece where q(u(t)) changes sign and integrate q in
+  // closed form over the climbing parts. This is the limit of ever finer steps,
+  // which mechanical_work_segment_sampled approaches from below.
+  const auto add = [&](double c1, double c2, double ta, double tb, double ua, double ub) {
+    if (!(tb > ta) || !climbing(0.5 * (ua + ub))) return;
+    const double ds = (tb - ta) * length, dh = (tb - ta) * (c1 + c2 * (ta + tb));
+    work += mg * (dh + p.mu * ds) + drag * ds * mean_secant(ua, ub);
+  };
   detail::for_each_cell_piece(height, a, b, [&](double t0, double t1) {
     const auto [c0, c1, c2] = cell_quadratic(height, a, dx, dy, t0, t1, inv_hx, inv_hy);
-    const double piece = (t1 - t0) * length;
-    const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(piece / p.max_step - 1e-9)));
-    const double ds = piece / static_cast<double>(n);
-    const double dt = (t1 - t0) / static_cast<double>(n);
-    steps.append(dt * (c1 + c2 * (2.0 * t0 + dt)), 2.0 * c2 * dt * dt, ds, n);
+    const double u0 = (c1 + 2.0 * c2 * t0) * inv_length, u1 = (c1 + 2.0 * c2 * t1) * inv_length;
+    const double lo = std::min(u0, u1), hi = std::max(u0, u1);
+    // The roots strictly inside (lo, hi), in the order the piece meets them.
+    std::array<double, 2> in{};
+    std::size_t n_in = 0;
+    for (std::size_t r = 0; r < n_roots; ++r)
+      if (roots[r] > lo && roots[r] < hi) in[n_in++] = roots[r];
+    if (n_in == 2 && (in[0] > in[1]) != (u0 > u1)) std::swap(in[0], in[1]);
+    double ta = t0, ua = u0;
+    for (std::size_t r = 0; r < n_in; ++r) {
+      const double tb = std::clamp((in[r] * length - c1) / (2.0 * c2), ta, t1);
+      add(c1, c2, ta, tb, ua, in[r]);
+      ta = tb;
+      ua = in[r];
+    }
+    add(c1, c2, ta, t1, ua, u1);
   });
-  return steps.total();
+  return work + p.epsilon * length;
 }
 
 }  // namespace carrt::kernels

@@ -35,26 +35,28 @@ struct MechanicalWorkParams {
   double cd = 0.05;        // drag coefficient
   double speed = 2.0;      // m/s
   double epsilon = 0.01;   // length regulariser, cost per metre
-  double max_step = 0.01;  // the cost is defined as the limit of steps at most this long
+  double max_step = 0.01;  // steps of mechanical_work_segment_sampled (the exact kernel has none)
   static constexpr double kGravity = 9.81;
   double drag_force() const { return 0.5 * rho * area * cd * speed * speed; }
 };
 
-/// Mechanical work along a -> b on the height map: the segment is cut at the
-/// grid lines it crosses and each piece into equal steps of at most max_step;
-/// each step costs
-/// max(0, m g dh + mu m g ds + F_drag ds3) + epsilon ds (ds horizontal,
-/// ds3 = sqrt(ds^2 + dh^2)). The positive part does not add over coarse steps,
-/// which is why the step bound belongs to the definition. O(n), but no map
-/// lookup per step: each cell piece's height is a quadratic in t, whose
-/// differences give the steps' rises, and the step costs are evaluated a SIMD
-/// batch of steps at a time. Equal to mechanical_work_segment_sampled up to
-/// rounding.
+/// Mechanical work along a -> b on the height map: the limit, as the steps get
+/// finer, of summing over steps of horizontal length ds and rise dh
+/// max(0, m g dh + mu m g ds + F_drag sqrt(ds^2 + dh^2)) + epsilon ds,
+/// i.e. the integral of the positive part of the energy rate along the segment
+/// plus epsilon times its length (paper eq. 6). Computed exactly: inside each
+/// cell the height along the line is a quadratic, so the slope is linear and the
+/// rate changes sign at most twice; the pieces in between are integrated in
+/// closed form. O(number of cells crossed), no steps, no map lookups beyond the
+/// cells' corners.
 double mechanical_work_segment(const Grid2& height, const MechanicalWorkParams& p,
                                const double a[2], const double b[2]);
 
-/// The scalar reference of mechanical_work_segment: every step's heights are
-/// bilinear lookups of the map at its two ends (tests and benchmarks only).
+/// The stepped reference of mechanical_work_segment (tests and benchmarks only):
+/// the segment is cut at the grid lines it crosses, each piece into equal steps
+/// of at most p.max_step, and every step's heights are bilinear lookups of the
+/// map at its two ends. It approaches mechanical_work_segment from below as
+/// max_step shrinks (the positive part does not add over coarse steps).
 double mechanical_work_segment_sampled(const Grid2& height, const MechanicalWorkParams& p,
                                        const double a[2], const double b[2]);
 
