@@ -23,9 +23,9 @@ namespace carrt {
 /// reference solver's polish of its lattice path, and the planners' `polish`
 /// phase (docs/planners.md). Every change keeps all segments valid, and every
 /// move, shortcut and corner cut lowers the exact cost by more than rounding
-/// noise. (Subdivision is cost-neutral for the integral cost; for the
-/// mechanical work it shifts the 1 cm step grid and so the cost by a hair
-/// either way, which is why best_points() keeps the best path seen.) The work is a
+/// noise. (Subdivision is cost-neutral up to rounding for both costs, whose
+/// edge integrals add along a line; best_points() keeps the best path seen all
+/// the same.) The work is a
 /// fixed sequence of operations on the path; the parallel moves touch disjoint
 /// stretches of it, so the outcome does not depend on the thread count. A stop
 /// request ends the work early at the next proposal; the path is then as valid

@@ -68,8 +68,8 @@ struct IntegralObjective : AdditiveCost {
   }
 };
 
-/// Mechanical work on a height map (paper eqs. 6-8), integrated in steps of at
-/// most 1 cm. Direction matters: climbing costs, descending only epsilon.
+/// Mechanical work on a height map (paper eqs. 6-8), integrated exactly per grid
+/// cell. Direction matters: climbing costs, descending only epsilon.
 struct MechanicalWorkObjective : AdditiveCost {
   static constexpr bool kSymmetric = false;
   std::shared_ptr<const kernels::Grid2> height;
@@ -93,8 +93,8 @@ struct MechanicalWorkObjective : AdditiveCost {
                                          height->sample(x1, y1) - height->sample(x0, y0));
   }
   kernels::WorkStepCost rollout_model() const { return {height.get(), params}; }
-  /// CE waypoint ranking with steps of one grid cell: ten times cheaper than the
-  /// 1 cm steps of the edge costs, and the ranking only has to order samples.
+  /// CE waypoint ranking with steps of one grid cell (SIMD lanes, no sign
+  /// splitting): the ranking only has to order samples; edges are exact.
   kernels::WorkPolylineCost polyline_model() const {
     return {rank_height.get(), params, std::min(height->hx(), height->hy())};
   }
