@@ -699,6 +699,26 @@ TEST_F(CliErrors, MapCellsTooSmallForTheSpace) {
   s["cost"]["map"]["bounds"] = {{0.0, 2e-3}, {0.0, 2e-3}};
   EXPECT_EQ(plan(s).code, 0);
 }
+TEST_F(CliErrors, LengthsThatSquareToZeroAreErrors) {
+  // A 1e-200 m space: squared distances underflowed to 0, so the start was "in"
+  // the goal and the planner reported an empty path as solved.
+  expect_scenario_error(
+      [](json& s) {
+        s["space"]["bounds"] = {{0.0, 1e-200}, {0.0, 1e-200}};
+        s["cost"]["map"]["bounds"] = {{0.0, 1e-200}, {0.0, 1e-200}};
+        s["start"] = {1e-201, 1e-201};
+        s["goal"] = {{"center", {9e-201, 9e-201}}, {"radius", 5e-202}};
+      },
+      {"'space.bounds'", "1e-100"});
+  expect_scenario_error([](json& s) { s["goal"]["radius"] = 1e-101; }, {"'goal.radius'", "1e-100"});
+  // A space of 1e-50 m (a unit choice, however odd) still plans.
+  json s = base_scenario();
+  s["space"]["bounds"] = {{0.0, 1e-50}, {0.0, 1e-50}};
+  s["cost"]["map"]["bounds"] = {{0.0, 1e-50}, {0.0, 1e-50}};
+  s["start"] = {1e-51, 1e-51};
+  s["goal"] = {{"center", {9e-51, 9e-51}}, {"radius", 5e-52}};
+  EXPECT_EQ(plan(s).code, 0);
+}
 TEST_F(CliErrors, HugeCeSizesAreErrors) {
   // Each of these ran until killed or ended in std::bad_alloc.
   expect_error(plan(base_scenario(), flat_csv, "--ce-samples 100000000"), {"'ce_samples'"});

@@ -16,12 +16,14 @@ with nothing but the Python standard library, and checks the result:
 
 Cost definitions (bilinear grid, clamped to the edge outside its bounds):
   integral         J = integral of C(p) ds + epsilon * length, by composite
-                   Simpson with steps of at most 1e-3;
+                   Simpson with steps of at most 1e-3 (and of at most a
+                   hundredth of the grid's cell);
   mechanical_work  the fine limit of the step sum (the engine computes it
                    exactly, in closed form per grid cell), approximated here
                    by cutting each segment where it crosses a grid line (the
                    bilinear map has a kink there) and each piece into equal
-                   steps of at most 1e-3; a step costs
+                   steps of at most 1e-3 (and of at most a hundredth of the
+                   grid's cell); a step costs
                    max(0, m g dh + mu m g ds + 0.5 rho area cd v^2 ds3)
                    + epsilon ds, g = 9.81, ds3 = sqrt(ds^2 + dh^2).
 
@@ -304,11 +306,18 @@ def segment_near(a, e, lo, hi, margin):
 
 # ----------------------------------------------------------------- costs ----
 
+def step_limit(g, limit):
+    """The step bound: `limit` metres, or a hundredth of the grid's cell on maps
+    finer than 0.1 m (a 1e-50 m map needs steps relative to its cells)."""
+    cell = min((g.xmax - g.xmin) / (g.nc - 1), (g.ymax - g.ymin) / (g.nr - 1))
+    return min(limit, cell / 100.0)
+
+
 def integral_segment(s, a, b):
     length = math.hypot(b[0] - a[0], b[1] - a[1])
     if length == 0.0:
         return 0.0
-    n = max(2, int(math.ceil(length / SIMPSON_MAX_STEP)))
+    n = max(2, int(math.ceil(length / step_limit(s.grid, SIMPSON_MAX_STEP))))
     if n % 2:
         n += 1
     dx, dy = b[0] - a[0], b[1] - a[1]
@@ -357,7 +366,7 @@ def work_segment(s, a, b):
         piece = (t1 - t0) * length
         if piece <= 0.0:
             continue
-        n = max(1, int(math.ceil(piece / WORK_MAX_STEP)))
+        n = max(1, int(math.ceil(piece / step_limit(s.grid, WORK_MAX_STEP))))
         ds = piece / n
         for k in range(1, n + 1):
             t = t1 if k == n else t0 + (t1 - t0) * k / n

@@ -260,6 +260,10 @@ void PlaneScenario::validate() const {
   for (int k = 0; k < 2; ++k)
     if (!(std::fabs(lo[k]) <= kMaxMagnitude && std::fabs(hi[k]) <= kMaxMagnitude))
       fail_field("space.bounds", "magnitude above the limit of 1e15");
+  for (int k = 0; k < 2; ++k)
+    if (!(hi[k] - lo[k] >= kMinLength))
+      fail_field("space.bounds",
+                 "a side shorter than the limit of 1e-100 (distances are compared as squares)");
   auto inside = [&](const std::array<double, 2>& p) {
     return p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1];
   };
@@ -269,6 +273,8 @@ void PlaneScenario::validate() const {
   if (obstacles.contains(goal_center[0], goal_center[1]))
     fail_field("goal.center", "inside an obstacle");
   if (!(goal_radius > 0)) fail_field("goal.radius", "must be > 0");
+  if (!(goal_radius >= kMinLength))
+    fail_field("goal.radius", "below the limit of 1e-100 (distances are compared as squares)");
   if (!(epsilon >= 0)) fail_field("cost.epsilon", "must be >= 0");
   if (!(robot.speed > 0)) fail_field("robot.speed", "must be > 0");
   if (!(robot.dt > 0)) fail_field("robot.dt", "must be > 0");

@@ -95,5 +95,9 @@ inline constexpr double kMaxMagnitude = 1e15;                    // |number| in 
 // space.bounds' diagonal over the map's smallest cell: exact edge costs visit every
 // cell a segment crosses (the shipped maps: ~420; a 5001-point map over its space: ~7100).
 inline constexpr double kMaxCellsAcross = 1e5;
+// The shortest side of space.bounds and the smallest goal.radius: distances are
+// compared as squares, which below ~1e-154 underflow to 0 (a 1e-200 m space
+// "reached" its goal at the start, with an empty path).
+inline constexpr double kMinLength = 1e-100;
 
 }  // namespace carrt
