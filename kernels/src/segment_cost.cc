@@ -193,7 +193,8 @@ double mechanical_work_segment_sampled(const Grid2& height, const MechanicalWork
 namespace {
 // The mean of sqrt(1 + u^2) over u in [u0, u1]: the 3-D length of a piece per
 // unit of horizontal length when the slope u runs linearly from u0 to u1.
-// (|u| stays far below 1e150, so 1 + u^2 cannot overflow: heights are <= 1e15.)
+// 1 + u^2 cannot overflow: the loader's limits (|h| <= 1e15, cells >= 1e-5 of a
+// space whose sides are >= 1e-100) keep |u| below ~1e121.
 inline double mean_secant(double u0, double u1) {
   const double du = u1 - u0, mid = 0.5 * (u0 + u1);
   const double s2 = 1.0 + mid * mid, s = std::sqrt(s2);
