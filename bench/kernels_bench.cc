@@ -187,8 +187,9 @@ BENCHMARK(BM_EdgeCost_ExactPerCell);
 BENCHMARK(BM_EdgeCost_ExactPerCellBatch)->Arg(16)->Arg(64);
 
 // Mechanical-work edges on a shipped P2 terrain: the same 1-unit segments, with
-// the heights of every 1 cm step looked up in the map (the scalar reference) or
-// taken from each cell's quadratic (what the planners use). Ratio within one run:
+// the heights of every 1 cm step looked up in the map (the stepped scalar
+// reference) or integrated in closed form from each cell's quadratic (what the
+// planners use; the name predates the closed form). Ratio within one run:
 // BM_WorkEdge_Sampled time / BM_WorkEdge_Quadratic time.
 const WorkProblem& work_problem() {
   static const PlaneScenario s = load_scenario(CARRT_SCENARIO_DIR "/shared/p2-hill.json");

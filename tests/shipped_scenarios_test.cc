@@ -102,11 +102,11 @@ double rel_diff(double a, double b) {
   return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300});
 }
 
-// The independent cost at the step size of the cost definition: the integral is
-// the limit of fine steps (1 mm is plenty); mechanical work is defined by steps of
-// at most 1 cm (the positive part does not add), so the reference uses 1 cm.
+// The independent cost by fine steps: both costs are limits of ever finer steps
+// (for mechanical work the positive part does not add, so coarse steps fall short);
+// 1 mm is plenty on the shipped maps.
 double reference_cost(const PlaneScenario& s, const std::vector<std::vector<double>>& path) {
-  return test::ref_path_cost(s, path, s.cost_type == CostType::Integral ? 1e-3 : 1e-2);
+  return test::ref_path_cost(s, path, 1e-3);
 }
 
 void expect_valid_solution(const ShippedCase& c, const PlanResult& r) {

@@ -36,7 +36,8 @@ struct IntegralPolylineCost {
   }
 };
 
-/// Mechanical work with steps of at most max_step (default 1 cm).
+/// Mechanical work with steps of at most max_step (the planners rank with one
+/// grid cell; edges use the exact kernel).
 struct WorkPolylineCost {
   const RankGrid2* height;
   MechanicalWorkParams params;
