@@ -11,6 +11,7 @@ endfunction()
 carrt_add_benchmark(planner_bench planner_bench.cc)
 carrt_add_benchmark(kernels_bench kernels_bench.cc)
 carrt_add_benchmark(kdtree_bench kdtree_bench.cc)
+carrt_add_benchmark(collision_bench collision_bench.cc)
 carrt_add_benchmark(arm_bench arm_bench.cc)
 carrt_add_benchmark(deadline_bench deadline_bench.cc)
 # The full sweep (about 1 000 solves per thread count) takes about a minute; the smoke run takes 24.

@@ -113,7 +113,7 @@ struct PlaneProblem {
   State start;
   State goal_center;
   double goal_radius;
-  spatial::Obstacles2 obstacles;
+  spatial::ObstacleIndex2 obstacles;  // the scenario's, behind a grid broad phase
   kernels::UnicycleParams robot;
   O objective;
   kernels::PlanarFeasibility feasibility;  // the same validity as valid(), as flat arrays
@@ -150,11 +150,11 @@ struct PlaneProblem {
     for (int i = 0; i < n; ++i) {
       const double y = lo[1] + (i + 0.5) * (hi[1] - lo[1]) / n;
       std::fill(blocked.begin(), blocked.end(), 0);
-      for (const auto& b : obstacles.boxes) {
+      for (const auto& b : obstacles.obstacles().boxes) {
         if (!(b.min[1] <= y && y <= b.max[1])) continue;
         columns(b.min[0], b.max[0], [&](double x) { return spatial::point_in_box(b, x, y); });
       }
-      for (const auto& c : obstacles.circles) {
+      for (const auto& c : obstacles.obstacles().circles) {
         const double dy = y - c.center[1];
         if (!(dy * dy <= c.radius * c.radius)) continue;
         const double half = std::sqrt(std::max(0.0, c.radius * c.radius - dy * dy));
@@ -177,7 +177,7 @@ PlaneProblem<O> make_plane_problem(const PlaneScenario& s, O objective) {
                     s.start,
                     s.goal_center,
                     s.goal_radius,
-                    s.obstacles,
+                    spatial::ObstacleIndex2(s.obstacles),
                     s.robot,
                     std::move(objective),
                     {}};

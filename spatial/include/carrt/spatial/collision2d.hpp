@@ -1,6 +1,8 @@
 #pragma once
 // Exact 2-D collision primitives: closed axis-aligned boxes and closed discs
 // against points and straight segments.
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace carrt::spatial {
@@ -31,6 +33,34 @@ struct Obstacles2 {
   bool empty() const { return boxes.empty() && circles.empty(); }
   bool contains(double x, double y) const;
   bool segment_hits(const double a[2], const double b[2]) const;
+};
+
+/// Obstacles2 behind a uniform-grid broad phase: each cell lists the obstacles
+/// whose (slightly padded) bounding box meets it, and a query tests only the
+/// obstacles of the cells it touches, with the same exact predicates, so every
+/// answer equals Obstacles2's (tests compare them on random scenes). A segment
+/// walks the cells along its longer axis, one column (or row) at a time, with a
+/// cell of margin across it for rounding. Below kGridFrom obstacles it scans
+/// them all, which is faster there. Built once in O(obstacles + cells).
+/// Threading: immutable after construction; safe for concurrent readers.
+class ObstacleIndex2 {
+ public:
+  static constexpr std::size_t kGridFrom = 32;
+  ObstacleIndex2() = default;
+  explicit ObstacleIndex2(Obstacles2 obstacles);
+  const Obstacles2& obstacles() const { return o_; }
+  bool empty() const { return o_.empty(); }
+  bool contains(double x, double y) const;
+  bool segment_hits(const double a[2], const double b[2]) const;
+
+ private:
+  std::size_t cell(int axis, double v) const;
+  bool cell_hits(std::size_t i, std::size_t j, const double a[2], const double b[2]) const;
+  Obstacles2 o_;
+  std::size_t n_[2] = {0, 0};  // cells per axis; 0: no grid
+  double lo_[2] = {0, 0}, hi_[2] = {0, 0}, inv_h_[2] = {0, 0}, h_[2] = {0, 0};
+  std::vector<std::uint32_t> first_;  // cell c's obstacles: ids_[first_[c] .. first_[c + 1])
+  std::vector<std::uint32_t> ids_;    // < boxes.size(): a box, else a circle
 };
 
 }  // namespace carrt::spatial
