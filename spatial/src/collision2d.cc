@@ -124,29 +124,31 @@ std::size_t ObstacleIndex2::cell(int axis, double v) const {
   return std::min(static_cast<std::size_t>(std::min(g, 1e9)), n_[axis] - 1);
 }
 
-bool ObstacleIndex2::cell_hits(std::size_t i, std::size_t j, const double a[2],
-                               const double b[2]) const {
-  const std::size_t c = j * n_[0] + i;
+template <class BoxTest, class CircleTest>
+bool ObstacleIndex2::any_in_cell(std::size_t c, BoxTest&& box_test,
+                                 CircleTest&& circle_test) const {
   for (std::uint32_t k = first_[c]; k < first_[c + 1]; ++k) {
     const std::uint32_t id = ids_[k];
-    if (id < o_.boxes.size() ? segment_hits_box(o_.boxes[id], a, b)
-                             : segment_hits_circle(o_.circles[id - o_.boxes.size()], a, b))
+    if (id < o_.boxes.size() ? box_test(o_.boxes[id])
+                             : circle_test(o_.circles[id - o_.boxes.size()]))
       return true;
   }
   return false;
 }
 
+bool ObstacleIndex2::cell_hits(std::size_t i, std::size_t j, const double a[2],
+                               const double b[2]) const {
+  return any_in_cell(
+      j * n_[0] + i, [&](const Box2& box) { return segment_hits_box(box, a, b); },
+      [&](const Circle2& c) { return segment_hits_circle(c, a, b); });
+}
+
 bool ObstacleIndex2::contains(double x, double y) const {
   if (n_[0] == 0) return o_.contains(x, y);
   if (!(x >= lo_[0] && x <= hi_[0] && y >= lo_[1] && y <= hi_[1])) return false;
-  const std::size_t c = cell(1, y) * n_[0] + cell(0, x);
-  for (std::uint32_t k = first_[c]; k < first_[c + 1]; ++k) {
-    const std::uint32_t id = ids_[k];
-    if (id < o_.boxes.size() ? point_in_box(o_.boxes[id], x, y)
-                             : point_in_circle(o_.circles[id - o_.boxes.size()], x, y))
-      return true;
-  }
-  return false;
+  return any_in_cell(
+      cell(1, y) * n_[0] + cell(0, x), [&](const Box2& box) { return point_in_box(box, x, y); },
+      [&](const Circle2& c) { return point_in_circle(c, x, y); });
 }
 
 bool ObstacleIndex2::segment_hits(const double a[2], const double b[2]) const {

@@ -55,6 +55,9 @@ class ObstacleIndex2 {
 
  private:
   std::size_t cell(int axis, double v) const;
+  /// True when one of cell c's obstacles passes box_test (a box) or circle_test (a disc).
+  template <class BoxTest, class CircleTest>
+  bool any_in_cell(std::size_t c, BoxTest&& box_test, CircleTest&& circle_test) const;
   bool cell_hits(std::size_t i, std::size_t j, const double a[2], const double b[2]) const;
   Obstacles2 o_;
   std::size_t n_[2] = {0, 0};  // cells per axis; 0: no grid
