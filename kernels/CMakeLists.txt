@@ -1,5 +1,6 @@
 add_library(carrt_kernels
   src/segment_cost.cc
+  src/cell_lists.cc
   src/cross_entropy.cc
   src/nao_arm.cc
 )

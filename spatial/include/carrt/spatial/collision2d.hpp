@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "carrt/kernels/cell_lists.hpp"
+
 namespace carrt::spatial {
 
 struct Box2 {
@@ -35,17 +37,17 @@ struct Obstacles2 {
   bool segment_hits(const double a[2], const double b[2]) const;
 };
 
-/// Obstacles2 behind a uniform-grid broad phase: each cell lists the obstacles
-/// whose (slightly padded) bounding box meets it, and a query tests only the
-/// obstacles of the cells it touches, with the same exact predicates, so every
-/// answer equals Obstacles2's (tests compare them on random scenes). A segment
-/// walks the cells along its longer axis, one column (or row) at a time, with a
-/// cell of margin across it for rounding. Below kGridFrom obstacles it scans
-/// them all, which is faster there. Built once in O(obstacles + cells).
+/// Obstacles2 behind a uniform-grid broad phase (kernels::CellLists2): each
+/// cell lists the obstacles whose (slightly padded) bounding box meets it, and a
+/// query tests only the obstacles of the cells it touches, with the same exact
+/// predicates, so every answer equals Obstacles2's (tests compare them on random
+/// scenes). A segment walks the cells along its longer axis, one column (or row)
+/// at a time, with a cell of margin across it for rounding. Below kGridFrom
+/// obstacles it scans them all, which is faster there.
 /// Threading: immutable after construction; safe for concurrent readers.
 class ObstacleIndex2 {
  public:
-  static constexpr std::size_t kGridFrom = 32;
+  static constexpr std::size_t kGridFrom = kernels::CellLists2::kGridFrom;
   ObstacleIndex2() = default;
   explicit ObstacleIndex2(Obstacles2 obstacles);
   const Obstacles2& obstacles() const { return o_; }
@@ -54,16 +56,13 @@ class ObstacleIndex2 {
   bool segment_hits(const double a[2], const double b[2]) const;
 
  private:
-  std::size_t cell(int axis, double v) const;
-  /// True when one of cell c's obstacles passes box_test (a box) or circle_test (a disc).
+  /// True when one of cell (i, j)'s obstacles passes box_test (a box) or circle_test (a disc).
   template <class BoxTest, class CircleTest>
-  bool any_in_cell(std::size_t c, BoxTest&& box_test, CircleTest&& circle_test) const;
+  bool any_in_cell(std::size_t i, std::size_t j, BoxTest&& box_test,
+                   CircleTest&& circle_test) const;
   bool cell_hits(std::size_t i, std::size_t j, const double a[2], const double b[2]) const;
   Obstacles2 o_;
-  std::size_t n_[2] = {0, 0};  // cells per axis; 0: no grid
-  double lo_[2] = {0, 0}, hi_[2] = {0, 0}, inv_h_[2] = {0, 0}, h_[2] = {0, 0};
-  std::vector<std::uint32_t> first_;  // cell c's obstacles: ids_[first_[c] .. first_[c + 1])
-  std::vector<std::uint32_t> ids_;    // < boxes.size(): a box, else a circle
+  kernels::CellLists2 grid_;  // item ids: < boxes.size(): a box, else a circle
 };
 
 }  // namespace carrt::spatial
