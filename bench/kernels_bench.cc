@@ -1,7 +1,7 @@
 // Kernel throughput: unicycle rollouts (scalar reference vs SIMD batch, one
-// thread vs all), edge costs (fixed 0.01 steps vs exact per cell, scalar and
-// batch; mechanical work sampled vs per-cell quadratic) and CE waypoint polylines (scalar vs
-// batch), on a shipped P1 map.
+// thread vs all; through many obstacles, scanned vs cell lists), edge costs (fixed 0.01 steps vs
+// exact per cell, scalar and batch; mechanical work sampled vs per-cell quadratic) and CE waypoint
+// polylines (scalar vs batch), on a shipped P1 map.
 #include <benchmark/benchmark.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -110,6 +110,72 @@ void BM_Rollout_BatchAllThreads(benchmark::State& state) {
 BENCHMARK(BM_Rollout_Scalar)->Arg(64)->Arg(100)->Arg(256)->Arg(1024)->UseRealTime();
 BENCHMARK(BM_Rollout_Batch)->Arg(64)->Arg(100)->Arg(256)->Arg(1024)->UseRealTime();
 BENCHMARK(BM_Rollout_BatchAllThreads)->Arg(64)->Arg(100)->Arg(256)->Arg(1024)->UseRealTime();
+
+// Rollouts through many small obstacles (random 2-8 cm boxes and discs over
+// p1o-s2's square, as in collision_bench): every step tests all of them
+// (Scan) or only those of each lane's cell (Grid, PlanarFeasibility::build_index).
+// The two give the same costs; items are rollouts.
+kernels::PlanarFeasibility obstacle_field(std::size_t n, bool indexed) {
+  kernels::PlanarFeasibility f;
+  f.lo[0] = f.lo[1] = -15;
+  f.hi[0] = f.hi[1] = 15;
+  kernels::Rng rng(29);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = rng.uniform(-15, 15), y = rng.uniform(-15, 15), r = rng.uniform(0.01, 0.04);
+    if (x > -11 && x < -9 && y > -11 && y < -9) continue;  // keep the start free
+    if (k % 2 == 0) {
+      f.box_x0.push_back(x - r);
+      f.box_x1.push_back(x + r);
+      f.box_y0.push_back(y - r);
+      f.box_y1.push_back(y + r);
+    } else {
+      f.disc_x.push_back(x);
+      f.disc_y.push_back(y);
+      f.disc_r2.push_back(r * r);
+    }
+  }
+  if (indexed) f.build_index(1);  // also below kIndexFrom, to show the crossover
+  return f;
+}
+
+template <bool kIndexed>
+void BM_RolloutObstacles(benchmark::State& state) {
+  constexpr std::size_t n = 256;
+  const RolloutSet set(n);
+  const auto feas = obstacle_field(static_cast<std::size_t>(state.range(0)), kIndexed);
+  const auto model = problem().objective.rollout_model();
+  std::vector<double> cost(n);
+  std::array<const double*, kLanes> prim{};
+  std::array<double, kLanes> ex{}, ey{};
+  for (auto _ : state) {
+    for (std::size_t b = 0; b < n; b += kLanes) {
+      for (std::size_t l = 0; l < kLanes; ++l) prim[l] = &set.prim[(b + l) * 2 * kPrimitives];
+      kernels::rollout_unicycle_batch(robot(), -10, -10, &set.theta[b], prim.data(), kLanes,
+                                      kPrimitives, feas, model, cost.data() + b, ex.data(),
+                                      ey.data());
+    }
+    benchmark::DoNotOptimize(cost.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
+}
+BENCHMARK(BM_RolloutObstacles<false>)
+    ->Name("BM_RolloutObstacles_Scan")
+    ->Arg(16)
+    ->Arg(32)
+    ->Arg(64)
+    ->Arg(128)
+    ->Arg(256)
+    ->Arg(1000)
+    ->Arg(10000);
+BENCHMARK(BM_RolloutObstacles<true>)
+    ->Name("BM_RolloutObstacles_Grid")
+    ->Arg(16)
+    ->Arg(32)
+    ->Arg(64)
+    ->Arg(128)
+    ->Arg(256)
+    ->Arg(1000)
+    ->Arg(10000);
 
 // 1-unit segments in random directions on the 0.1-resolution map.
 struct Segments {

@@ -45,8 +45,8 @@ bool rel_near(double a, double b, double rel) {
 
 template <class Model>
 void check_rollouts(const Model& model,
-                    double (*step_ref)(const Model&, double, double, double, double)) {
-  const PlanarFeasibility feas = scene();
+                    double (*step_ref)(const Model&, double, double, double, double),
+                    const PlanarFeasibility& feas = scene()) {
   UnicycleParams up;
   up.t_max = 4.0;
   Rng rng(3);
@@ -193,6 +193,141 @@ TEST(RolloutBatch, IntegralMatchesScalarReference) {
 TEST(RolloutBatch, WorkMatchesScalarReference) {
   const Grid2 g = smooth_map(2.0);
   check_rollouts(WorkStepCost{&g, MechanicalWorkParams{}}, work_step_ref);
+}
+
+// Many small obstacles over the rollout scene's square, boxes and discs alternating.
+PlanarFeasibility dense_scene(std::uint64_t seed, std::size_t n, double extent, double size) {
+  PlanarFeasibility f;
+  f.lo[0] = f.lo[1] = -extent;
+  f.hi[0] = f.hi[1] = extent;
+  Rng rng(seed);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = rng.uniform(-extent, extent), y = rng.uniform(-extent, extent);
+    const double r = rng.uniform(0.1, 1.0) * size;
+    if (k % 2 == 0) {
+      f.box_x0.push_back(x - r);
+      f.box_x1.push_back(x + r);
+      f.box_y0.push_back(y - 0.5 * r);
+      f.box_y1.push_back(y + 0.5 * r);
+    } else {
+      f.disc_x.push_back(x);
+      f.disc_y.push_back(y);
+      f.disc_r2.push_back(r * r);
+    }
+  }
+  return f;
+}
+
+// The cell index changes which obstacles free() tests, never its answer: scalar
+// and batch, indexed and scanned, on random points, box edges and corners and
+// disc rims, at several scales (fixed seeds). Exactly on a rim the scan's SIMD
+// disc test may round differently from its scalar form (the compiler may fuse
+// dx*dx + dy*dy into an FMA in one and not the other), so there a lane is held
+// to the indexed scalar answer, which is what it computes.
+void expect_index_keeps_answers(const PlanarFeasibility& scan, std::uint64_t seed,
+                                bool overlapping = false) {
+  const std::size_t n = scan.box_x0.size() + scan.disc_x.size();
+  PlanarFeasibility indexed = scan;
+  indexed.build_index();
+  EXPECT_EQ(indexed.index.active(), n >= PlanarFeasibility::kIndexFrom && !overlapping) << n;
+  indexed.build_index(1);  // the index also for the few obstacles the default scans
+  EXPECT_EQ(indexed.index.active(), !overlapping) << n;
+  std::vector<double> xs, ys;
+  Rng rng(seed);
+  const double w = scan.hi[0] - scan.lo[0];
+  for (int t = 0; t < 4000; ++t) {  // also a little outside the bounds
+    xs.push_back(scan.lo[0] + rng.uniform(-0.05, 1.05) * w);
+    ys.push_back(scan.lo[1] + rng.uniform(-0.05, 1.05) * w);
+  }
+  for (std::size_t i = 0; i < scan.box_x0.size(); ++i) {
+    xs.insert(xs.end(), {scan.box_x0[i], scan.box_x1[i], scan.box_x1[i]});
+    ys.insert(ys.end(), {scan.box_y0[i], 0.5 * (scan.box_y0[i] + scan.box_y1[i]), scan.box_y1[i]});
+  }
+  const std::size_t rims_from = xs.size();
+  for (std::size_t i = 0; i < scan.disc_x.size(); ++i)
+    for (int k = 0; k < 8; ++k) {
+      const double r = std::sqrt(scan.disc_r2[i]), a = 0.7853981633974483 * k;
+      xs.push_back(scan.disc_x[i] + r * std::cos(a));
+      ys.push_back(scan.disc_y[i] + r * std::sin(a));
+    }
+  while (xs.size() % simd::kLanes != 0) {
+    xs.push_back(0.0);
+    ys.push_back(0.0);
+  }
+  const auto lanes_of = [](const auto& mask) {
+    alignas(64) std::array<double, simd::kLanes> v{};
+    simd::store(simd::select(mask, simd::Batch(1.0), simd::Batch(0.0)), v.data());
+    return v;
+  };
+  int blocked = 0;
+  for (std::size_t b = 0; b < xs.size(); b += simd::kLanes) {
+    const simd::Batch bx = simd::load(&xs[b]), by = simd::load(&ys[b]);
+    const auto got = lanes_of(indexed.free(bx, by)), got_scan = lanes_of(scan.free(bx, by));
+    for (std::size_t l = 0; l < simd::kLanes; ++l) {
+      const std::size_t k = b + l;
+      const bool want = static_cast<bool>(scan.free(xs[k], ys[k]));
+      const bool indexed_scalar = static_cast<bool>(indexed.free(xs[k], ys[k]));
+      ASSERT_EQ(indexed_scalar, want) << xs[k] << "," << ys[k];
+      if (k < rims_from) {
+        ASSERT_EQ(got[l] != 0.0, want) << "lane " << l << ": " << xs[k] << "," << ys[k];
+        ASSERT_EQ(got_scan[l] != 0.0, want) << "lane " << l << ": " << xs[k] << "," << ys[k];
+      } else if (indexed.index.active()) {
+        ASSERT_EQ(got[l] != 0.0, indexed_scalar) << "lane " << l << ": " << xs[k] << "," << ys[k];
+      }
+      blocked += want ? 0 : 1;
+    }
+  }
+  EXPECT_GT(blocked, 100);
+}
+
+TEST(PlanarFeasibility, CellIndexKeepsEveryAnswer) {
+  for (const std::size_t n : {1u, 5u, 31u, 32u, 80u, 400u, 3000u})
+    expect_index_keeps_answers(dense_scene(n, n, 15.0, n > 100 ? 0.4 : 3.0), 100 + n);
+  expect_index_keeps_answers(dense_scene(3, 600, 1e-6, 5e-8), 4);      // a micrometre scene
+  expect_index_keeps_answers(dense_scene(5, 600, 1e9, 4e7), 6);        // a huge one
+  expect_index_keeps_answers(dense_scene(7, 300, 1.0, 4.0), 8, true);  // big overlapping: scan
+}
+
+// Rollouts through 2 000 obstacles, indexed: the scalar reference agrees, and
+// each lane's cost and end point are bit for bit those of the scanning kernel.
+TEST(RolloutBatch, ManyObstaclesIndexedMatchesScan) {
+  const Grid2 g = smooth_map(1.0);
+  const IntegralStepCost model{&g, 0.01};
+  const PlanarFeasibility scan = dense_scene(21, 2000, 15.0, 0.12);
+  PlanarFeasibility indexed = scan;
+  indexed.build_index();
+  ASSERT_TRUE(indexed.index.active());
+  check_rollouts(model, integral_step_ref, indexed);
+  UnicycleParams up;
+  up.t_max = 4.0;
+  Rng rng(23);
+  constexpr std::size_t m = 6, W = simd::kLanes;
+  int cut = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<double> prim(W * 2 * m);
+    std::array<double, W> theta{};
+    std::array<const double*, W> ptr{};
+    for (std::size_t l = 0; l < W; ++l) {
+      theta[l] = rng.uniform(-3.1, 3.1);
+      for (std::size_t j = 0; j < m; ++j) {
+        prim[l * 2 * m + 2 * j] = rng.uniform(-1.5, 1.5);
+        prim[l * 2 * m + 2 * j + 1] = rng.uniform(0.0, 1.0);
+      }
+      ptr[l] = &prim[l * 2 * m];
+    }
+    std::array<double, W> c0{}, x0{}, y0{}, c1{}, x1{}, y1{};
+    rollout_unicycle_batch(up, 1.0, -2.0, theta.data(), ptr.data(), W, m, scan, model, c0.data(),
+                           x0.data(), y0.data());
+    rollout_unicycle_batch(up, 1.0, -2.0, theta.data(), ptr.data(), W, m, indexed, model, c1.data(),
+                           x1.data(), y1.data());
+    for (std::size_t l = 0; l < W; ++l) {
+      ASSERT_EQ(std::memcmp(&c0[l], &c1[l], sizeof(double)), 0) << c0[l] << " vs " << c1[l];
+      ASSERT_EQ(x0[l], x1[l]);
+      ASSERT_EQ(y0[l], y1[l]);
+      cut += std::isinf(c0[l]) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(cut, 20);  // the obstacles do stop rollouts
 }
 
 template <class Model>

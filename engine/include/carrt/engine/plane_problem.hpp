@@ -197,6 +197,7 @@ PlaneProblem<O> make_plane_problem(const PlaneScenario& s, O objective) {
     f.disc_y.push_back(c.center[1]);
     f.disc_r2.push_back(c.radius * c.radius);
   }
+  f.build_index();
   return p;
 }
 

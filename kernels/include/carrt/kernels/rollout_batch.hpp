@@ -52,17 +52,17 @@ struct WorkStepCost {
   }
 };
 
-/// Rolls out up to simd::kLanes samples at once. Lane l starts at (x0, y0) with
-/// heading theta[l] and applies the m primitives prim[l][2j] (angular velocity,
-/// clamped to +-u_max) for prim[l][2j+1] seconds (clamped to [0, t_max], rounded
-/// to whole steps). Per lane: cost[l] is the summed step cost, or +inf when a
-/// reached point is infeasible; end_x/end_y the last position. Lanes >= count
-/// are ignored. Same arithmetic as rollout_unicycle with the same step cost.
-template <class StepCost>
-void rollout_unicycle_batch(const UnicycleParams& p, double x0, double y0, const double* theta,
-                            const double* const* prim, std::size_t count, std::size_t m,
-                            const PlanarFeasibility& feasible, const StepCost& cost_model,
-                            double* cost, double* end_x, double* end_y) {
+namespace detail {
+/// The body of rollout_unicycle_batch, for one choice of the feasibility test
+/// (kIndexed: PlanarFeasibility's cell index is active), so the step loop holds
+/// no branch on it. Inlined into both branches of the caller: against the scan
+/// alone, BM_Rollout_Batch measured a branch per step 7 % slower, two calls
+/// 5 %, and this 1-2 % (the layout noise of any change there).
+template <bool kIndexed, class StepCost>
+[[gnu::always_inline]] inline void rollout_unicycle_batch_as(
+    const UnicycleParams& p, double x0, double y0, const double* theta, const double* const* prim,
+    std::size_t count, std::size_t m, const PlanarFeasibility& feasible, const StepCost& cost_model,
+    double* cost, double* end_x, double* end_y) {
   using simd::Batch;
   using simd::kLanes;
   using simd::Mask;
@@ -122,7 +122,7 @@ void rollout_unicycle_batch(const UnicycleParams& p, double x0, double y0, const
     const Batch nx = x + step * c;
     const Batch ny = y + step * s;
     th = th + u * p.dt;
-    const Mask ok = feasible.free(nx, ny);
+    const Mask ok = feasible.template free_as<kIndexed>(nx, ny);
     dead = dead | (running & !ok);
     running = running & ok;
     Batch next_carry = carry;
@@ -141,6 +141,26 @@ void rollout_unicycle_batch(const UnicycleParams& p, double x0, double y0, const
     end_x[l] = x_out[l];
     end_y[l] = y_out[l];
   }
+}
+}  // namespace detail
+
+/// Rolls out up to simd::kLanes samples at once. Lane l starts at (x0, y0) with
+/// heading theta[l] and applies the m primitives prim[l][2j] (angular velocity,
+/// clamped to +-u_max) for prim[l][2j+1] seconds (clamped to [0, t_max], rounded
+/// to whole steps). Per lane: cost[l] is the summed step cost, or +inf when a
+/// reached point is infeasible; end_x/end_y the last position. Lanes >= count
+/// are ignored. Same arithmetic as rollout_unicycle with the same step cost.
+template <class StepCost>
+void rollout_unicycle_batch(const UnicycleParams& p, double x0, double y0, const double* theta,
+                            const double* const* prim, std::size_t count, std::size_t m,
+                            const PlanarFeasibility& feasible, const StepCost& cost_model,
+                            double* cost, double* end_x, double* end_y) {
+  if (feasible.index.active())
+    detail::rollout_unicycle_batch_as<true>(p, x0, y0, theta, prim, count, m, feasible, cost_model,
+                                            cost, end_x, end_y);
+  else
+    detail::rollout_unicycle_batch_as<false>(p, x0, y0, theta, prim, count, m, feasible, cost_model,
+                                             cost, end_x, end_y);
 }
 
 }  // namespace carrt::kernels
