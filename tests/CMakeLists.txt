@@ -42,6 +42,12 @@ if(Python3_Interpreter_FOUND)
                    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                    -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_result.cmake)
+  # tools/scatter_obstacles.py: 3 000 obstacles on a shipped scenario, planned with
+  # the obstacle grid (carrt-m's rollouts, rrtstar's edges) and checked.
+  add_test(NAME scatter_obstacles_py
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scatter_test.py
+                   --carrt $<TARGET_FILE:carrt> --source-dir ${PROJECT_SOURCE_DIR}
+                   --work-dir ${CMAKE_CURRENT_BINARY_DIR}/scatter)
 endif()
 
 # The sources follow the root .clang-format. Only with the clang-format of
