@@ -114,7 +114,8 @@ BENCHMARK(BM_Rollout_BatchAllThreads)->Arg(64)->Arg(100)->Arg(256)->Arg(1024)->U
 // Rollouts through many small obstacles (random 2-8 cm boxes and discs over
 // p1o-s2's square, as in collision_bench): every step tests all of them
 // (Scan) or only those of each lane's cell (Grid, PlanarFeasibility::build_index).
-// The two give the same costs; items are rollouts.
+// The two give the same costs; items are rollouts. Of the n obstacles drawn, the
+// few (about 0.4 %) that fall near the start are dropped.
 kernels::PlanarFeasibility obstacle_field(std::size_t n, bool indexed) {
   kernels::PlanarFeasibility f;
   f.lo[0] = f.lo[1] = -15;
