@@ -1207,6 +1207,12 @@ class Planner {
       const auto model = problem_.objective.polyline_model();
       for (std::size_t begin = 0; begin < count; begin += kernels::simd::kLanes) {
         const std::size_t c = std::min(kernels::simd::kLanes, count - begin);
+        // A batch of only invalid samples is +inf whatever it would cost (dense
+        // obstacle fields: nearly every batch); the others are ranked as they are.
+        if (std::none_of(ok.begin() + static_cast<std::ptrdiff_t>(begin),
+                         ok.begin() + static_cast<std::ptrdiff_t>(begin + c),
+                         [](bool v) { return v; }))
+          continue;
         std::array<const double*, kernels::simd::kLanes> ptr{};
         for (std::size_t l = 0; l < c; ++l) ptr[l] = &pts[(begin + l) * n * D];
         kernels::polyline_costs_batch(model, ptr.data(), c, n, out + begin);
