@@ -51,11 +51,17 @@ def main():
                 sys.exit("%s did not solve the scattered scenario in 1500 iterations" % planner)
         run([sys.executable, checker, out[0], result])
     bad = os.path.join(a.work_dir, "scatter-bad.json")
-    for args in (["--count", "20000"], ["--count", "100", "--size", "0", "1"],
-                 ["--count", "2"]):  # p1o-s2 has 6 of its own
-        p = run([sys.executable, tool, scenario, "--out", bad] + args, want_rc=2)
-        if "scatter_obstacles:" not in p.stderr:
-            sys.exit("no message for %s: %r" % (args, p.stderr))
+    arm = os.path.join(a.source_dir, "scenarios", "p3-s1-1arm.json")
+    no_goal = os.path.join(a.work_dir, "scatter-no-goal.json")
+    with open(no_goal, "w") as f:
+        json.dump({k: v for k, v in s.items() if k != "goal"}, f)
+    for src, args in ((scenario, ["--count", "20000"]),
+                      (scenario, ["--count", "100", "--size", "0", "1"]),
+                      (scenario, ["--count", "2"]),  # p1o-s2 has 6 of its own
+                      (arm, ["--count", "100"]), (no_goal, ["--count", "100"])):
+        p = run([sys.executable, tool, src, "--out", bad] + args, want_rc=2)
+        if "scatter_obstacles:" not in p.stderr or "Traceback" in p.stderr:
+            sys.exit("no clear message for %s %s: %r" % (src, args, p.stderr))
     print("ok")
 
 

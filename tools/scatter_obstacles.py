@@ -43,7 +43,9 @@ def main():
             s = json.load(f)
     except (OSError, ValueError) as e:
         fail(f"cannot read {args.scenario}: {e}")
-    if s.get("space", {}).get("type", "plane") != "plane":
+    if not isinstance(s, dict) or not isinstance(s.get("space"), dict):
+        fail(f"{args.scenario}: not a plane scenario (no 'space' object)")
+    if s["space"].get("type", "plane") != "plane":
         fail("only plane scenarios have planar obstacles")
     lo_size, hi_size = args.size
     if not (0 < lo_size <= hi_size) or not math.isfinite(hi_size):
@@ -53,10 +55,13 @@ def main():
     obstacles = list(s.get("obstacles", []))
     if not len(obstacles) <= args.count <= MAX_OBSTACLES:
         fail(f"--count must be between the scenario's {len(obstacles)} obstacles and {MAX_OBSTACLES}")
-    (x0, x1), (y0, y1) = s["space"]["bounds"]
-    sx, sy = s["start"]
-    gx, gy = s["goal"]["center"]
-    goal_clear = args.clear + s["goal"]["radius"]
+    try:
+        (x0, x1), (y0, y1) = [[float(v) for v in b] for b in s["space"]["bounds"]]
+        sx, sy = [float(v) for v in s["start"]]
+        gx, gy = [float(v) for v in s["goal"]["center"]]
+        goal_clear = args.clear + float(s["goal"]["radius"])
+    except (KeyError, TypeError, ValueError) as e:
+        fail(f"{args.scenario}: not a plane scenario with space.bounds, start and goal ({e!r})")
 
     rng = random.Random(args.seed)
     tries = 0
