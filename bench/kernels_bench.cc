@@ -159,24 +159,11 @@ void BM_RolloutObstacles(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
 }
-BENCHMARK(BM_RolloutObstacles<false>)
-    ->Name("BM_RolloutObstacles_Scan")
-    ->Arg(16)
-    ->Arg(32)
-    ->Arg(64)
-    ->Arg(128)
-    ->Arg(256)
-    ->Arg(1000)
-    ->Arg(10000);
-BENCHMARK(BM_RolloutObstacles<true>)
-    ->Name("BM_RolloutObstacles_Grid")
-    ->Arg(16)
-    ->Arg(32)
-    ->Arg(64)
-    ->Arg(128)
-    ->Arg(256)
-    ->Arg(1000)
-    ->Arg(10000);
+void obstacle_counts(benchmark::internal::Benchmark* b) {
+  for (const int n : {16, 32, 64, 128, 256, 1000, 10000}) b->Arg(n);
+}
+BENCHMARK(BM_RolloutObstacles<false>)->Name("BM_RolloutObstacles_Scan")->Apply(obstacle_counts);
+BENCHMARK(BM_RolloutObstacles<true>)->Name("BM_RolloutObstacles_Grid")->Apply(obstacle_counts);
 
 // 1-unit segments in random directions on the 0.1-resolution map.
 struct Segments {

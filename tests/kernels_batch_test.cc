@@ -43,6 +43,26 @@ bool rel_near(double a, double b, double rel) {
   return std::abs(a - b) <= rel * std::max(1.0, std::abs(b));
 }
 
+// One batch of rollout samples: per lane a start heading and m (u, t) primitives
+// drawn in that order from `rng`, u from [u_lo, u_hi], t from [t_lo, t_hi].
+template <std::size_t m>
+struct RandomLanes {
+  static constexpr std::size_t W = simd::kLanes;
+  std::vector<double> prim = std::vector<double>(W * 2 * m);
+  std::array<double, W> theta{};
+  std::array<const double*, W> ptr{};
+  RandomLanes(Rng& rng, double u_lo, double u_hi, double t_lo, double t_hi) {
+    for (std::size_t l = 0; l < W; ++l) {
+      theta[l] = rng.uniform(-3.1, 3.1);
+      for (std::size_t j = 0; j < m; ++j) {
+        prim[l * 2 * m + 2 * j] = rng.uniform(u_lo, u_hi);
+        prim[l * 2 * m + 2 * j + 1] = rng.uniform(t_lo, t_hi);
+      }
+      ptr[l] = &prim[l * 2 * m];
+    }
+  }
+};
+
 template <class Model>
 void check_rollouts(const Model& model,
                     double (*step_ref)(const Model&, double, double, double, double),
@@ -53,17 +73,11 @@ void check_rollouts(const Model& model,
   constexpr std::size_t m = 6, W = simd::kLanes;
   int infeasible = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    std::vector<double> prim(W * 2 * m);
-    std::array<double, W> theta{}, cost{}, ex{}, ey{};
-    std::array<const double*, W> ptr{};
-    for (std::size_t l = 0; l < W; ++l) {
-      theta[l] = rng.uniform(-3.1, 3.1);
-      for (std::size_t j = 0; j < m; ++j) {
-        prim[l * 2 * m + 2 * j] = rng.uniform(-2.5, 2.5);      // beyond u_max: clamped
-        prim[l * 2 * m + 2 * j + 1] = rng.uniform(-0.5, 5.0);  // beyond [0, t_max]: clamped
-      }
-      ptr[l] = &prim[l * 2 * m];
-    }
+    // u beyond u_max and t beyond [0, t_max]: both clamped.
+    const RandomLanes<m> lanes(rng, -2.5, 2.5, -0.5, 5.0);
+    const auto& theta = lanes.theta;
+    const auto& ptr = lanes.ptr;
+    std::array<double, W> cost{}, ex{}, ey{};
     const std::size_t count = 1 + static_cast<std::size_t>(trial) % W;
     const double x0 = -10, y0 = 2;
     rollout_unicycle_batch(up, x0, y0, theta.data(), ptr.data(), count, m, feas, model, cost.data(),
@@ -304,22 +318,12 @@ TEST(RolloutBatch, ManyObstaclesIndexedMatchesScan) {
   constexpr std::size_t m = 6, W = simd::kLanes;
   int cut = 0;
   for (int trial = 0; trial < 40; ++trial) {
-    std::vector<double> prim(W * 2 * m);
-    std::array<double, W> theta{};
-    std::array<const double*, W> ptr{};
-    for (std::size_t l = 0; l < W; ++l) {
-      theta[l] = rng.uniform(-3.1, 3.1);
-      for (std::size_t j = 0; j < m; ++j) {
-        prim[l * 2 * m + 2 * j] = rng.uniform(-1.5, 1.5);
-        prim[l * 2 * m + 2 * j + 1] = rng.uniform(0.0, 1.0);
-      }
-      ptr[l] = &prim[l * 2 * m];
-    }
+    const RandomLanes<m> lanes(rng, -1.5, 1.5, 0.0, 1.0);
     std::array<double, W> c0{}, x0{}, y0{}, c1{}, x1{}, y1{};
-    rollout_unicycle_batch(up, 1.0, -2.0, theta.data(), ptr.data(), W, m, scan, model, c0.data(),
-                           x0.data(), y0.data());
-    rollout_unicycle_batch(up, 1.0, -2.0, theta.data(), ptr.data(), W, m, indexed, model, c1.data(),
-                           x1.data(), y1.data());
+    rollout_unicycle_batch(up, 1.0, -2.0, lanes.theta.data(), lanes.ptr.data(), W, m, scan, model,
+                           c0.data(), x0.data(), y0.data());
+    rollout_unicycle_batch(up, 1.0, -2.0, lanes.theta.data(), lanes.ptr.data(), W, m, indexed,
+                           model, c1.data(), x1.data(), y1.data());
     for (std::size_t l = 0; l < W; ++l) {
       ASSERT_EQ(std::memcmp(&c0[l], &c1[l], sizeof(double)), 0) << c0[l] << " vs " << c1[l];
       ASSERT_EQ(x0[l], x1[l]);

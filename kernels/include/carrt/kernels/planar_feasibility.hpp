@@ -80,7 +80,7 @@ struct PlanarFeasibility {
 
  private:
   /// Whether (x, y) is in one of the obstacles listed in its cell (index active).
-  bool hit_at(double x, double y) const {
+  bool hits_indexed(double x, double y) const {
     if (!index.covers(x, y)) return false;
     for (const std::uint32_t id : index.items_at(x, y)) {
       if (id < box_x0.size()) {
@@ -93,12 +93,11 @@ struct PlanarFeasibility {
     }
     return false;
   }
-  bool hits_indexed(double x, double y) const { return hit_at(x, y); }
   simd::Mask hits_indexed(const simd::Batch& x, const simd::Batch& y) const {
     alignas(64) std::array<double, simd::kLanes> xs{}, ys{}, hit{};
     simd::store(x, xs.data());
     simd::store(y, ys.data());
-    for (std::size_t l = 0; l < simd::kLanes; ++l) hit[l] = hit_at(xs[l], ys[l]) ? 1.0 : 0.0;
+    for (std::size_t l = 0; l < simd::kLanes; ++l) hit[l] = hits_indexed(xs[l], ys[l]) ? 1.0 : 0.0;
     return simd::load(hit.data()) != simd::Batch(0.0);
   }
 };
