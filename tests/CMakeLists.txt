@@ -48,6 +48,12 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scatter_test.py
                    --carrt $<TARGET_FILE:carrt> --source-dir ${PROJECT_SOURCE_DIR}
                    --work-dir ${CMAKE_CURRENT_BINARY_DIR}/scatter)
+  # tools/param_study.py: iteration-limited studies on shipped and generated
+  # scenarios, settings reaching the solves, reuse of unchanged configs, bad input.
+  add_test(NAME param_study_py
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/param_study_test.py
+                   --carrt $<TARGET_FILE:carrt> --source-dir ${PROJECT_SOURCE_DIR}
+                   --work-dir ${CMAKE_CURRENT_BINARY_DIR}/param_study)
 endif()
 
 # The sources follow the root .clang-format. Only with the clang-format of
