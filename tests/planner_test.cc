@@ -179,7 +179,12 @@ TEST_P(CeExtend, FindsAPathCheaperThanTheStraightLineOverARidge) {
   const auto s = ridge();
   const auto problem = make_integral_problem(s);
   for (std::uint64_t seed : {1, 2, 3}) {
-    Planner planner(problem, GetParam(), iterations(1, seed));
+    // Ten CE iterations for both: this checks that one CE_Extend converges around
+    // the ridge. CARRT*(M)'s own three (kCeIterationsMotion) trade that depth for
+    // earlier solutions, and do not always get around it.
+    auto settings = iterations(1, seed);
+    settings.ce_iterations = 10;
+    Planner planner(problem, GetParam(), settings);
     const Point2 from{-5, 0}, to{5, 0};
     const auto ce = planner.ce_extend(from, to);
     ASSERT_TRUE(ce.ok);
@@ -293,6 +298,34 @@ TEST(Settings, InvalidValuesAreErrors) {
   EXPECT_EQ(parse_planner_kind("tcerrt"), PlannerKind::Tcerrt);
   EXPECT_EQ(planner_name(PlannerKind::Scerrt), "scerrt");
   EXPECT_EQ(planner_name(PlannerKind::Tcerrt), "tcerrt");
+}
+
+TEST(Settings, CeIterationsZeroMeansEachPlannersOwn) {
+  PlannerSettings st;
+  EXPECT_EQ(st.ce_iterations, 0u);
+  EXPECT_EQ(ce_iterations_for(st, PlannerKind::CarrtW), kCeIterationsWaypoints);
+  EXPECT_EQ(ce_iterations_for(st, PlannerKind::CarrtM), kCeIterationsMotion);
+  st.ce_iterations = 7;
+  EXPECT_EQ(ce_iterations_for(st, PlannerKind::CarrtW), 7u);
+  EXPECT_EQ(ce_iterations_for(st, PlannerKind::CarrtM), 7u);
+  // The default reaches the solves: carrt-m with 0 is carrt-m with 3, not with 10,
+  // and carrt-w with 0 is carrt-w with 10.
+  const auto s = ridge();
+  const auto solve = [&](PlannerKind kind, unsigned n) {
+    auto solve_settings = iterations(300, 2);
+    solve_settings.ce_iterations = n;
+    return plan(s, kind, solve_settings);
+  };
+  for (const auto kind : {PlannerKind::CarrtM, PlannerKind::CarrtW}) {
+    SCOPED_TRACE(std::string(planner_name(kind)));
+    const auto own = solve(kind, 0);
+    ASSERT_TRUE(own.solved);
+    const unsigned n = ce_iterations_for(PlannerSettings{}, kind);
+    const auto same = solve(kind, n), other = solve(kind, n == 3 ? 10 : 3);
+    EXPECT_EQ(own.cost, same.cost);
+    EXPECT_EQ(own.path, same.path);
+    EXPECT_NE(own.path, other.path);
+  }
 }
 
 TEST(Solve, CheckpointsRecordTheStateAtEachRequestedTime) {

@@ -56,7 +56,8 @@ TEST_P(ProfileConsistency, CountsMatchStatsAndTimesFitTheWallTime) {
   // Each CE iteration samples, evaluates and selects once.
   EXPECT_EQ(at(p, Phase::CeSample).calls, at(p, Phase::CeEvaluate).calls);
   EXPECT_EQ(at(p, Phase::CeSample).calls, at(p, Phase::CeSelect).calls);
-  EXPECT_LE(at(p, Phase::CeSample).calls, r.stats.ce_extensions * st.ce_iterations);
+  EXPECT_LE(at(p, Phase::CeSample).calls,
+            r.stats.ce_extensions * ce_iterations_for(st, GetParam()));
   double sum = 0;
   for (const auto& ph : p.phases) {
     EXPECT_GE(ph.time_s, 0.0);

@@ -452,6 +452,7 @@ JobOutput run_carrt_job(const PreparedScenario& s, const Suite& suite, const Job
   const PlannerKind kind = parse_carrt_label(key.planner).kind;
   PlannerSettings ps = planner_settings(suite, key.planner);
   ps.seed = key.seed;
+  ps.ce_iterations = ce_iterations_for(ps, kind);  // the log names the N_iter that ran
   JobOutput o;
   o.key = key;
   PlanResult r;

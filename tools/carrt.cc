@@ -399,7 +399,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   plan->add_option("--ce-samples", po.settings.ce_samples, "N_t: CE samples per iteration")
       ->capture_default_str();
-  plan->add_option("--ce-iterations", po.settings.ce_iterations, "N_iter: CE iterations")
+  plan->add_option("--ce-iterations", po.settings.ce_iterations,
+                   "N_iter: CE iterations per CE_Extend (0: 10 for carrt-w, 3 for carrt-m)")
       ->capture_default_str();
   plan->add_option("--ce-elite", po.settings.ce_elite, "eta_b: elite fraction by cost")
       ->capture_default_str();

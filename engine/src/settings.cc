@@ -35,6 +35,11 @@ std::string_view planner_name(PlannerKind kind) {
   return "?";
 }
 
+unsigned ce_iterations_for(const PlannerSettings& settings, PlannerKind kind) {
+  if (settings.ce_iterations > 0) return settings.ce_iterations;
+  return kind == PlannerKind::CarrtM ? kCeIterationsMotion : kCeIterationsWaypoints;
+}
+
 namespace {
 void require(bool ok, const char* name, const char* rule) {
   if (!ok) throw InputError(std::string("planner setting '") + name + "' " + rule);
@@ -60,7 +65,6 @@ void PlannerSettings::validate() const {
   require(ce_samples >= 2 && ce_elite * ce_samples >= 2, "ce_samples",
           "(N_t) must give eta_b N_t >= 2");
   require(ce_samples <= 1000000, "ce_samples", "(N_t) must be <= 1000000");
-  require(ce_iterations >= 1, "ce_iterations", "must be >= 1");
   require(std::isfinite(ce_init_sigma) && ce_init_sigma > 0, "ce_init_sigma", "must be > 0");
   require(std::isfinite(ce_min_sigma) && ce_min_sigma > 0, "ce_min_sigma", "must be > 0");
   require(std::isfinite(u_max) && u_max > 0, "u_max", "must be > 0");

@@ -122,6 +122,7 @@ class Planner {
         arena_(settings.threads == 0 ? tbb::task_arena::automatic
                                      : static_cast<int>(settings.threads)) {
     s_.validate();
+    s_.ce_iterations = ce_iterations_for(s_, kind_);
     if (kind_ == PlannerKind::CarrtM && !kHasUnicycle)
       throw InputError("planner 'carrt-m' needs a unicycle robot in the plane");
     if (s_.polish > 0 && !kCanPolish)

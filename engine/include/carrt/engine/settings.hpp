@@ -78,14 +78,14 @@ struct PlannerSettings {
   double goal_bias = 0.05;     // probability of sampling the goal disk
 
   // CARRT* (Table I)
-  double ce_threshold = 6.0;    // eta: long extension when ||x_nearest - x_rand|| > eta
-  unsigned ce_primitives = 6;   // m
-  double ce_elite_near = 0.3;   // eta_a: share kept by terminal distance (motion primitives)
-  double ce_elite = 0.1;        // eta_b: share kept by cost
-  unsigned ce_samples = 100;    // N_t
-  unsigned ce_iterations = 10;  // N_iter (not fixed by the paper)
-  double ce_init_sigma = 0.5;   // waypoints: initial std. dev. = this * ||x_rand - x_nearest||
-  double ce_min_sigma = 1e-3;   // floor on every refitted std. dev.
+  double ce_threshold = 6.0;   // eta: long extension when ||x_nearest - x_rand|| > eta
+  unsigned ce_primitives = 6;  // m
+  double ce_elite_near = 0.3;  // eta_a: share kept by terminal distance (motion primitives)
+  double ce_elite = 0.1;       // eta_b: share kept by cost
+  unsigned ce_samples = 100;   // N_t
+  unsigned ce_iterations = 0;  // N_iter (not fixed by the paper); 0: ce_iterations_for
+  double ce_init_sigma = 0.5;  // waypoints: initial std. dev. = this * ||x_rand - x_nearest||
+  double ce_min_sigma = 1e-3;  // floor on every refitted std. dev.
   double u_max = 1.5707963267948966;  // motion primitives: |angular velocity| bound, rad/s
   double ce_heading_sigma = 1.0;  // motion primitives: initial std. dev. of the start heading, rad
 
@@ -102,5 +102,18 @@ struct PlannerSettings {
   /// docs/planners.md). Thread-safe (const, no state); O(1).
   void validate() const;
 };
+
+/// N_iter of CARRT*(W) when PlannerSettings::ce_iterations is 0.
+inline constexpr unsigned kCeIterationsWaypoints = 10;
+/// N_iter of CARRT*(M) when PlannerSettings::ce_iterations is 0. Each iteration
+/// rolls out N_t unicycle trajectories, so ten delay its first solutions; on
+/// held-out and shared scenarios three halved its median gap at 0.1 s and
+/// changed nothing at 0.5-1 s (docs/results.md, "Parameter study").
+inline constexpr unsigned kCeIterationsMotion = 3;
+
+/// The CE iterations per CE_Extend that `kind` runs with `settings`: its
+/// ce_iterations, or the planner's own default (above) when that is 0.
+/// Thread-safe; O(1).
+unsigned ce_iterations_for(const PlannerSettings& settings, PlannerKind kind);
 
 }  // namespace carrt
