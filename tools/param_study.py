@@ -42,6 +42,7 @@ HELD_OUT = [
 ]
 DEFAULT_CONFIGS = [
     "default=",
+    "iter10=ce_iterations=10",  # CARRT*(M)'s N_iter before the study; CARRT*(W)'s default
     "iter5=ce_iterations=5",
     "iter3=ce_iterations=3",
     "samples50=ce_samples=50",
