@@ -45,7 +45,9 @@ if [ "$what" = asan ] || [ "$what" = all ]; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$build" --output-on-failure --parallel "$jobs" --timeout 900 -E '^(install_and_consume|bench_mpi_.*|carrt_ompl_mpi)$'
-  if ctest --test-dir "$build" -N -R '^(bench_mpi_.*|carrt_ompl_mpi)$' | grep -q 'Test *#'; then
+  # Not grep -q: it exits at the first match, ctest then dies of SIGPIPE and, under
+  # pipefail, the condition is false and the pass is skipped without a word.
+  if ctest --test-dir "$build" -N -R '^(bench_mpi_.*|carrt_ompl_mpi)$' | grep 'Test *#' >/dev/null; then
     echo "== carrt bench --mpi tests under ASan + UBSan, leak detection off (Open MPI's own allocations)"
     ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1 \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
