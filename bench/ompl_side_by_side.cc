@@ -219,7 +219,9 @@ JobOutput solve_ompl(const P& prob, const carrt::PlaneScenario& scenario,
                      const carrt::bench::Suite& suite, const JobKey& key, const std::string& name,
                      const std::vector<double>& deadlines, double polish_share,
                      std::vector<Point2>* final_path) {
-  const carrt::PlannerSettings cs = carrt::bench::planner_settings(suite, key.planner);
+  carrt::PlannerSettings cs = carrt::bench::planner_settings(suite, key.planner);
+  // The same gamma as carrt's RRT* on this (planar) problem, not OMPL's own 1.1.
+  cs.rewire_factor = carrt::rewire_factor_for(cs, carrt::PlannerKind::RrtStar, 2);
   auto space = std::make_shared<ob::RealVectorStateSpace>(2);
   ob::RealVectorBounds bounds(2);
   for (unsigned k = 0; k < 2; ++k) {

@@ -506,6 +506,24 @@ TEST(ArmProblemTest, CarrtMIsRejectedAndRrtStarSolvesReproducibly) {
   EXPECT_FALSE(check_path(s, wrong).valid);
 }
 
+TEST(ArmProblemTest, RewireFactorZeroIsOmplsDefaultInJointSpace) {
+  // The planar default (1.5) would mean 1.5^5 = 7.6x the Near candidates here.
+  const ArmScenario s = arm_scenario_from_json(toy_json());
+  PlannerSettings settings;
+  settings.max_iterations = 300;
+  settings.time_limit_s = 1000;
+  settings.threads = 1;
+  const PlanResult own = plan(s, PlannerKind::RrtStar, settings);
+  settings.rewire_factor = kRewireFactorOther;
+  const PlanResult same = plan(s, PlannerKind::RrtStar, settings);
+  settings.rewire_factor = kRewireFactorPlanar;
+  const PlanResult other = plan(s, PlannerKind::RrtStar, settings);
+  ASSERT_TRUE(own.solved);
+  EXPECT_EQ(own.path, same.path);
+  EXPECT_EQ(own.cost, same.cost);
+  EXPECT_NE(own.path, other.path);
+}
+
 class ArmCli : public test::TempDirTest {};
 
 TEST_F(ArmCli, CarrtMOnAnArmScenarioExitsWithCode2) {

@@ -201,15 +201,18 @@ PlannerSettings iterations(std::uint64_t n, std::uint64_t seed) {
 }
 
 // Until the first solution the CE planners are RRT*, sample for sample; after
-// it, their sampling (and so their trees) differ.
+// it, their sampling (and so their trees) differ. The rewire factor is set for
+// all three: by default RRT* rewires over a larger radius in the plane.
 TEST(CePlanners, AreRrtStarUntilTheFirstSolution) {
   const auto s = bumpy();
   for (const std::uint64_t seed : {1, 2}) {
-    const auto ref = plan(s, PlannerKind::RrtStar, iterations(3000, seed));
+    auto settings = iterations(3000, seed);
+    settings.rewire_factor = kRewireFactorOther;
+    const auto ref = plan(s, PlannerKind::RrtStar, settings);
     ASSERT_TRUE(ref.solved);
     for (const auto kind : {PlannerKind::Scerrt, PlannerKind::Tcerrt}) {
       SCOPED_TRACE(std::string(planner_name(kind)));
-      const auto r = plan(s, kind, iterations(3000, seed));
+      const auto r = plan(s, kind, settings);
       ASSERT_TRUE(r.solved);
       EXPECT_EQ(r.trace.front().iterations, ref.trace.front().iterations);
       EXPECT_EQ(r.trace.front().cost, ref.trace.front().cost);

@@ -328,6 +328,44 @@ TEST(Settings, CeIterationsZeroMeansEachPlannersOwn) {
   }
 }
 
+TEST(Settings, RewireFactorZeroMeansThePlannersDefaultForTheSpace) {
+  PlannerSettings st;
+  EXPECT_EQ(st.rewire_factor, 0.0);
+  for (const auto kind : {PlannerKind::RrtStar, PlannerKind::CarrtW, PlannerKind::CarrtM}) {
+    EXPECT_EQ(rewire_factor_for(st, kind, 2), kRewireFactorPlanar);
+    EXPECT_EQ(rewire_factor_for(st, kind, 5), kRewireFactorOther);
+    EXPECT_EQ(rewire_factor_for(st, kind, 10), kRewireFactorOther);
+  }
+  for (const auto kind : {PlannerKind::Rrt, PlannerKind::Scerrt, PlannerKind::Tcerrt})
+    EXPECT_EQ(rewire_factor_for(st, kind, 2), kRewireFactorOther);
+  st.rewire_factor = 1.3;
+  EXPECT_EQ(rewire_factor_for(st, PlannerKind::CarrtW, 2), 1.3);
+  EXPECT_EQ(rewire_factor_for(st, PlannerKind::Scerrt, 10), 1.3);
+  st.rewire_factor = -1;
+  EXPECT_THROW(st.validate(), InputError);
+  // The default reaches the solves: 0 is 1.5, not 1.1, for the planners whose
+  // samples are spread, and 1.1, not 1.5, for SCERRT*.
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  const auto solve = [&](PlannerKind kind, double factor) {
+    auto solve_settings = iterations(600, 2);
+    solve_settings.rewire_factor = factor;
+    return plan(s, kind, solve_settings);
+  };
+  for (const auto kind : {PlannerKind::RrtStar, PlannerKind::CarrtW, PlannerKind::Scerrt}) {
+    SCOPED_TRACE(std::string(planner_name(kind)));
+    const auto own = solve(kind, 0);
+    ASSERT_TRUE(own.solved);
+    const double factor = rewire_factor_for(PlannerSettings{}, kind, 2);
+    const auto same = solve(kind, factor),
+               other = solve(
+                   kind, factor == kRewireFactorPlanar ? kRewireFactorOther : kRewireFactorPlanar);
+    EXPECT_EQ(own.cost, same.cost);
+    EXPECT_EQ(own.path, same.path);
+    EXPECT_EQ(own.stats.vertices_te, same.stats.vertices_te);
+    EXPECT_NE(own.path, other.path);
+  }
+}
+
 TEST(Solve, CheckpointsRecordTheStateAtEachRequestedTime) {
   const auto s = bumpy_with_obstacles(CostType::Integral);
   auto settings = iterations(1500, 4);

@@ -452,7 +452,10 @@ JobOutput run_carrt_job(const PreparedScenario& s, const Suite& suite, const Job
   const PlannerKind kind = parse_carrt_label(key.planner).kind;
   PlannerSettings ps = planner_settings(suite, key.planner);
   ps.seed = key.seed;
-  ps.ce_iterations = ce_iterations_for(ps, kind);  // the log names the N_iter that ran
+  // The log names the N_iter and rewire factor that ran, not 0.
+  ps.ce_iterations = ce_iterations_for(ps, kind);
+  const auto* arms = std::get_if<ArmScenario>(&s.scenario);
+  ps.rewire_factor = rewire_factor_for(ps, kind, arms ? arms->dim() : 2);
   JobOutput o;
   o.key = key;
   PlanResult r;

@@ -40,6 +40,13 @@ unsigned ce_iterations_for(const PlannerSettings& settings, PlannerKind kind) {
   return kind == PlannerKind::CarrtM ? kCeIterationsMotion : kCeIterationsWaypoints;
 }
 
+double rewire_factor_for(const PlannerSettings& settings, PlannerKind kind, std::size_t dimension) {
+  if (settings.rewire_factor > 0) return settings.rewire_factor;
+  const bool spread = kind == PlannerKind::RrtStar || kind == PlannerKind::CarrtW ||
+                      kind == PlannerKind::CarrtM;  // samples not focused on the best paths
+  return spread && dimension == 2 ? kRewireFactorPlanar : kRewireFactorOther;
+}
+
 namespace {
 void require(bool ok, const char* name, const char* rule) {
   if (!ok) throw InputError(std::string("planner setting '") + name + "' " + rule);
@@ -52,7 +59,8 @@ void PlannerSettings::validate() const {
   require(threads <= kMaxThreads, "threads", kMaxThreadsRule);
   require(max_iterations > 0, "max_iterations", "must be > 0");
   require(std::isfinite(range) && range > 0, "range", "must be > 0");
-  require(std::isfinite(rewire_factor) && rewire_factor > 0, "rewire_factor", "must be > 0");
+  require(std::isfinite(rewire_factor) && rewire_factor >= 0, "rewire_factor",
+          "must be >= 0 (0: the planner's default for the state space)");
   require(goal_bias >= 0 && goal_bias < 1, "goal_bias", "must be in [0, 1)");
   require(std::isfinite(ce_threshold) && ce_threshold > range, "ce_threshold",
           "(eta) must be > range (rho)");

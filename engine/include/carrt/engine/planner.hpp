@@ -123,6 +123,7 @@ class Planner {
                                      : static_cast<int>(settings.threads)) {
     s_.validate();
     s_.ce_iterations = ce_iterations_for(s_, kind_);
+    s_.rewire_factor = rewire_factor_for(s_, kind_, static_cast<std::size_t>(D));
     if (kind_ == PlannerKind::CarrtM && !kHasUnicycle)
       throw InputError("planner 'carrt-m' needs a unicycle robot in the plane");
     if (s_.polish > 0 && !kCanPolish)

@@ -1,6 +1,7 @@
 #pragma once
 // Planner settings: a plain struct with the defaults of the paper's Table I.
 // Parameter names follow OMPL where one exists (range, rewire_factor, goal_bias).
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -73,9 +74,9 @@ struct PlannerSettings {
   unsigned polish_rounds = 50;
 
   // RRT* (OMPL names)
-  double range = 1.0;          // rho: steering range / extension unit
-  double rewire_factor = 1.1;  // gamma = rewire_factor * gamma* of Theorem 3
-  double goal_bias = 0.05;     // probability of sampling the goal disk
+  double range = 1.0;        // rho: steering range / extension unit
+  double rewire_factor = 0;  // gamma / gamma* of Theorem 3; 0: rewire_factor_for
+  double goal_bias = 0.05;   // probability of sampling the goal disk
 
   // CARRT* (Table I)
   double ce_threshold = 6.0;   // eta: long extension when ||x_nearest - x_rand|| > eta
@@ -110,6 +111,23 @@ inline constexpr unsigned kCeIterationsWaypoints = 10;
 /// held-out and shared scenarios three halved its median gap at 0.1 s and
 /// changed nothing at 0.5-1 s (docs/results.md, "Parameter study").
 inline constexpr unsigned kCeIterationsMotion = 3;
+
+/// rewire_factor of RRT*, CARRT*(W) and CARRT*(M) on planar (2-D) problems when
+/// PlannerSettings::rewire_factor is 0. A Near set holds about rewire_factor^d log n
+/// vertices, so 1.5 costs 1.5^2 = 2.25x the candidates per iteration in the plane;
+/// on held-out and shared costmaps and terrains it lowered these planners' median
+/// costs from 0.2 s on (docs/results.md, "The rewiring radius").
+inline constexpr double kRewireFactorPlanar = 1.5;
+/// rewire_factor otherwise when it is 0: OMPL's default. SCERRT* and TCERRT* already
+/// concentrate their samples (and so their Near sets) around the best paths, and 1.5
+/// made their medians higher on 13 of the 15 shared scenarios at 1 s; in the arms'
+/// 5-D and 10-D joint spaces 1.5 means 7.6x / 58x the candidates, and on the 10-D
+/// arms it delayed first solutions.
+inline constexpr double kRewireFactorOther = 1.1;
+
+/// The rewire_factor `kind` runs with in a `dimension`-D state space: `settings`'
+/// own, or the default above when that is 0. Thread-safe; O(1).
+double rewire_factor_for(const PlannerSettings& settings, PlannerKind kind, std::size_t dimension);
 
 /// The CE iterations per CE_Extend that `kind` runs with `settings`: its
 /// ce_iterations, or the planner's own default (above) when that is 0.
