@@ -116,7 +116,8 @@ inline constexpr unsigned kCeIterationsMotion = 3;
 /// PlannerSettings::rewire_factor is 0. A Near set holds about rewire_factor^d log n
 /// vertices, so 1.5 costs 1.5^2 = 2.25x the candidates per iteration in the plane;
 /// on held-out and shared costmaps and terrains it lowered these planners' median
-/// costs from 0.2 s on (docs/results.md, "The rewiring radius").
+/// costs at 1 s on every scenario, and on most at 0.2-0.5 s (docs/results.md, "The
+/// rewiring radius").
 inline constexpr double kRewireFactorPlanar = 1.5;
 /// rewire_factor otherwise when it is 0: OMPL's default. SCERRT* and TCERRT* already
 /// concentrate their samples (and so their Near sets) around the best paths, and 1.5
