@@ -481,12 +481,18 @@ TEST(ArmProblemTest, BatchedEdgeCheckEqualsTheScalarOne) {
   }
 }
 
-TEST(ArmProblemTest, CarrtMIsRejectedAndRrtStarSolvesReproducibly) {
-  const ArmScenario s = arm_scenario_from_json(toy_json());
+// One thread, 300 iterations: what the toy arm solves below are bounded by.
+PlannerSettings toy_settings() {
   PlannerSettings settings;
   settings.max_iterations = 300;
   settings.time_limit_s = 1000;
   settings.threads = 1;
+  return settings;
+}
+
+TEST(ArmProblemTest, CarrtMIsRejectedAndRrtStarSolvesReproducibly) {
+  const ArmScenario s = arm_scenario_from_json(toy_json());
+  PlannerSettings settings = toy_settings();
   try {
     plan(s, PlannerKind::CarrtM, settings);
     ADD_FAILURE() << "carrt-m accepted";
@@ -509,10 +515,7 @@ TEST(ArmProblemTest, CarrtMIsRejectedAndRrtStarSolvesReproducibly) {
 TEST(ArmProblemTest, RewireFactorZeroIsOmplsDefaultInJointSpace) {
   // The planar default (1.5) would mean 1.5^5 = 7.6x the Near candidates here.
   const ArmScenario s = arm_scenario_from_json(toy_json());
-  PlannerSettings settings;
-  settings.max_iterations = 300;
-  settings.time_limit_s = 1000;
-  settings.threads = 1;
+  PlannerSettings settings = toy_settings();
   const PlanResult own = plan(s, PlannerKind::RrtStar, settings);
   settings.rewire_factor = kRewireFactorOther;
   const PlanResult same = plan(s, PlannerKind::RrtStar, settings);
