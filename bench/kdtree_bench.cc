@@ -58,8 +58,9 @@ Points<D> uniform_points(std::size_t n, std::uint64_t seed) {
 }
 
 /// Planner::near_radius for the unit cube (free volume 1) with rewire_factor 1.1,
-/// so the neighbour counts are the planner's (a few dozen). Kept at 1.1, the
-/// default before the planar one became 1.5, so the figures compare over time.
+/// so the neighbour counts are of the planner's order (a few dozen; 2.25x that
+/// with the planar default 1.5). Kept at 1.1, the default before 1.5, so the
+/// figures compare over time.
 template <int D>
 double near_radius(std::size_t tree_size) {
   constexpr double d = D;
