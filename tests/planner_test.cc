@@ -366,6 +366,56 @@ TEST(Settings, RewireFactorZeroMeansThePlannersDefaultForTheSpace) {
   }
 }
 
+// The cap bounds every edge Near can create, so no edge of either tree is
+// longer than max(range, cap) (steering makes edges up to range); without it
+// the early radius (several metres here) makes longer ones. A cap above every
+// radius changes nothing, and two workers still build one worker's trees.
+TEST(Settings, MaxNearRadiusCapsEveryEdgeOfBothTrees) {
+  PlannerSettings st;
+  EXPECT_EQ(st.max_near_radius, 0.0);
+  for (const double bad :
+       {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    st.max_near_radius = bad;
+    EXPECT_THROW(st.validate(), InputError) << bad;
+  }
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  const auto problem = make_integral_problem(s);
+  const auto longest_edge = [](const auto& tree) {
+    double longest = 0;
+    for (std::uint32_t v = 1; v < tree.size(); ++v) {
+      const auto& a = tree.pos[v];
+      const auto& b = tree.pos[tree.parent[v]];
+      longest = std::max(longest, std::hypot(a[0] - b[0], a[1] - b[1]));
+    }
+    return longest;
+  };
+  for (const auto kind : {PlannerKind::RrtStar, PlannerKind::CarrtW}) {
+    SCOPED_TRACE(std::string(planner_name(kind)));
+    auto settings = iterations(1500);
+    Planner uncapped(problem, kind, settings);
+    const auto r0 = uncapped.solve();
+    ASSERT_TRUE(r0.solved);
+    EXPECT_GT(longest_edge(uncapped.tree()), 2 * settings.range);
+    settings.max_near_radius = 1e6;
+    const auto huge = plan(s, kind, settings);
+    EXPECT_EQ(huge.path, r0.path);
+    EXPECT_EQ(huge.cost, r0.cost);
+    settings.max_near_radius = settings.range;
+    Planner capped(problem, kind, settings);
+    const auto r1 = capped.solve();
+    ASSERT_TRUE(r1.solved);
+    EXPECT_LE(longest_edge(capped.tree()), settings.range * (1 + 1e-12));
+    test::expect_tree_invariants(problem, capped.tree());
+    const PathCheck c = check_path(s, r1.path);
+    EXPECT_TRUE(c.valid) << c.problem;
+    EXPECT_NEAR(c.cost, r1.cost, 1e-9 * r1.cost);
+    settings.threads = 2;
+    const auto two = plan(s, kind, settings);
+    EXPECT_EQ(two.path, r1.path);
+    EXPECT_EQ(two.cost, r1.cost);
+  }
+}
+
 TEST(Solve, CheckpointsRecordTheStateAtEachRequestedTime) {
   const auto s = bumpy_with_obstacles(CostType::Integral);
   auto settings = iterations(1500, 4);

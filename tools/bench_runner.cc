@@ -81,21 +81,15 @@ struct SettingField {
   }
 
 const std::vector<SettingField>& setting_fields() {
-  static const std::vector<SettingField> fields = {CARRT_REAL_FIELD(range),
-                                                   CARRT_REAL_FIELD(rewire_factor),
-                                                   CARRT_REAL_FIELD(goal_bias),
-                                                   CARRT_REAL_FIELD(ce_threshold),
-                                                   CARRT_UINT_FIELD(ce_primitives),
-                                                   CARRT_REAL_FIELD(ce_elite_near),
-                                                   CARRT_REAL_FIELD(ce_elite),
-                                                   CARRT_UINT_FIELD(ce_samples),
-                                                   CARRT_UINT_FIELD(ce_iterations),
-                                                   CARRT_REAL_FIELD(ce_init_sigma),
-                                                   CARRT_REAL_FIELD(ce_min_sigma),
-                                                   CARRT_REAL_FIELD(u_max),
-                                                   CARRT_REAL_FIELD(ce_heading_sigma),
-                                                   CARRT_REAL_FIELD(polish),
-                                                   CARRT_UINT_FIELD(polish_rounds)};
+  static const std::vector<SettingField> fields = {
+      CARRT_REAL_FIELD(range),           CARRT_REAL_FIELD(rewire_factor),
+      CARRT_REAL_FIELD(max_near_radius), CARRT_REAL_FIELD(goal_bias),
+      CARRT_REAL_FIELD(ce_threshold),    CARRT_UINT_FIELD(ce_primitives),
+      CARRT_REAL_FIELD(ce_elite_near),   CARRT_REAL_FIELD(ce_elite),
+      CARRT_UINT_FIELD(ce_samples),      CARRT_UINT_FIELD(ce_iterations),
+      CARRT_REAL_FIELD(ce_init_sigma),   CARRT_REAL_FIELD(ce_min_sigma),
+      CARRT_REAL_FIELD(u_max),           CARRT_REAL_FIELD(ce_heading_sigma),
+      CARRT_REAL_FIELD(polish),          CARRT_UINT_FIELD(polish_rounds)};
   return fields;
 }
 #undef CARRT_REAL_FIELD

@@ -393,6 +393,9 @@ int main(int argc, char** argv) {
           "--rewire-factor", po.settings.rewire_factor,
           "gamma / gamma* of Theorem 3 (0: 1.5 for rrtstar, carrt-w, carrt-m in 2-D; else 1.1)")
       ->capture_default_str();
+  plan->add_option("--max-near-radius", po.settings.max_near_radius,
+                   "Cap on Near's radius, metres (0: none)")
+      ->capture_default_str();
   plan->add_option("--goal-bias", po.settings.goal_bias, "Probability of sampling the goal")
       ->capture_default_str();
   plan->add_option("--ce-threshold", po.settings.ce_threshold, "eta: long-extension distance")

@@ -61,6 +61,8 @@ void PlannerSettings::validate() const {
   require(std::isfinite(range) && range > 0, "range", "must be > 0");
   require(std::isfinite(rewire_factor) && rewire_factor >= 0, "rewire_factor",
           "must be >= 0 (0: the planner's default for the state space)");
+  require(std::isfinite(max_near_radius) && max_near_radius >= 0, "max_near_radius",
+          "must be finite and >= 0 metres (0: no cap)");
   require(goal_bias >= 0 && goal_bias < 1, "goal_bias", "must be in [0, 1)");
   require(std::isfinite(ce_threshold) && ce_threshold > range, "ce_threshold",
           "(eta) must be > range (rho)");

@@ -363,7 +363,13 @@ class Planner {
     const double left = std::chrono::duration<double>(deadline_ - Clock::now()).count();
     return left > kMergeSecondsPerVertex * static_cast<double>(tree_.size());
   }
-  double radius_for(double n) const { return gamma_ * std::pow(std::log(n) / n, 1.0 / D); }
+  /// r(n) = gamma (log n / n)^(1/d), at most max_near_radius when that is set:
+  /// the paper's Near allows any r up to the formula, and Karaman and Frazzoli's
+  /// RRT* and OMPL's cap it at the steering range.
+  double radius_for(double n) const {
+    const double r = gamma_ * std::pow(std::log(n) / n, 1.0 / D);
+    return s_.max_near_radius > 0 ? std::min(r, s_.max_near_radius) : r;
+  }
   const spatial::KdIndex<D>& index_t() const { return carrt() ? index_t_ : index_te_; }
   double edge_cost(const State& a, const State& b) const {
     return problem_.objective.motion_cost(a, b).value;

@@ -74,9 +74,10 @@ struct PlannerSettings {
   unsigned polish_rounds = 50;
 
   // RRT* (OMPL names)
-  double range = 1.0;        // rho: steering range / extension unit
-  double rewire_factor = 0;  // gamma / gamma* of Theorem 3; 0: rewire_factor_for
-  double goal_bias = 0.05;   // probability of sampling the goal disk
+  double range = 1.0;          // rho: steering range / extension unit
+  double rewire_factor = 0;    // gamma / gamma* of Theorem 3; 0: rewire_factor_for
+  double goal_bias = 0.05;     // probability of sampling the goal disk
+  double max_near_radius = 0;  // cap on Near's radius, metres (0: none)
 
   // CARRT* (Table I)
   double ce_threshold = 6.0;   // eta: long extension when ||x_nearest - x_rand|| > eta
