@@ -416,6 +416,45 @@ TEST(Settings, MaxNearRadiusCapsEveryEdgeOfBothTrees) {
   }
 }
 
+// A result file says how to reproduce it: its "settings" are the ones that
+// ran (0s resolved), and read back into fresh settings they give the same solve.
+TEST(Solve, ResultNamesTheSettingsThatRanAndReproducesFromThem) {
+  const auto fields = setting_fields();
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    for (std::size_t k = 0; k < i; ++k) EXPECT_STRNE(fields[i].name, fields[k].name);
+    PlannerSettings st;
+    fields[i].set(st, 7);
+    EXPECT_EQ(fields[i].get(st), 7.0) << fields[i].name;
+  }
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  for (const auto kind : {PlannerKind::CarrtW, PlannerKind::Scerrt}) {
+    SCOPED_TRACE(std::string(planner_name(kind)));
+    auto asked = iterations(800, 3);
+    asked.range = 1.25;
+    asked.ce_samples = 60;
+    const PlanResult r = plan(s, kind, asked);
+    ASSERT_TRUE(r.solved);
+    EXPECT_EQ(r.settings.rewire_factor, rewire_factor_for(asked, kind, 2));
+    EXPECT_EQ(r.settings.ce_iterations, ce_iterations_for(asked, kind));
+    EXPECT_NE(r.settings.rewire_factor, 0.0);
+    const auto j = result_to_json(r, "bumpy", kind, asked);
+    ASSERT_TRUE(j.contains("settings"));
+    const auto& ran = j["settings"];
+    EXPECT_EQ(ran["range"].get<double>(), 1.25);
+    EXPECT_EQ(ran["ce_samples"].get<unsigned>(), 60u);
+    EXPECT_EQ(ran["rewire_factor"].get<double>(), r.settings.rewire_factor);
+    EXPECT_EQ(ran["threads"].get<unsigned>(), 1u);
+    PlannerSettings again = iterations(800, 3);
+    for (const auto& f : fields) {
+      ASSERT_TRUE(ran.contains(f.name)) << f.name;
+      f.set(again, ran[f.name].get<double>());
+    }
+    const PlanResult r2 = plan(s, kind, again);
+    EXPECT_EQ(r2.path, r.path);
+    EXPECT_EQ(r2.cost, r.cost);
+  }
+}
+
 TEST(Solve, CheckpointsRecordTheStateAtEachRequestedTime) {
   const auto s = bumpy_with_obstacles(CostType::Integral);
   auto settings = iterations(1500, 4);

@@ -56,45 +56,6 @@ double get_number(const json& j, const std::string& field) {
   return v;
 }
 
-// The planner settings a suite may override, by PlannerSettings field name.
-struct SettingField {
-  const char* name;
-  bool integer;
-  void (*set)(PlannerSettings&, double);
-  double (*get)(const PlannerSettings&);
-};
-
-#define CARRT_REAL_FIELD(f)                                                                       \
-  SettingField {                                                                                  \
-#f, false,                                                                                    \
-        [](PlannerSettings & s, double v) { s.f = v; },                                           \
-                                                     [](const PlannerSettings& s) { return s.f; } \
-  }
-#define CARRT_UINT_FIELD(f)                                                                        \
-  SettingField {                                                                                   \
-#f, true,                                                                                      \
-        [](PlannerSettings & s,                                                                    \
-           double                                                                                  \
-               v) { s.f = static_cast<unsigned>(v); },                                             \
-                                                    [](const PlannerSettings&                      \
-                                                           s) { return static_cast<double>(s.f); } \
-  }
-
-const std::vector<SettingField>& setting_fields() {
-  static const std::vector<SettingField> fields = {
-      CARRT_REAL_FIELD(range),           CARRT_REAL_FIELD(rewire_factor),
-      CARRT_REAL_FIELD(max_near_radius), CARRT_REAL_FIELD(goal_bias),
-      CARRT_REAL_FIELD(ce_threshold),    CARRT_UINT_FIELD(ce_primitives),
-      CARRT_REAL_FIELD(ce_elite_near),   CARRT_REAL_FIELD(ce_elite),
-      CARRT_UINT_FIELD(ce_samples),      CARRT_UINT_FIELD(ce_iterations),
-      CARRT_REAL_FIELD(ce_init_sigma),   CARRT_REAL_FIELD(ce_min_sigma),
-      CARRT_REAL_FIELD(u_max),           CARRT_REAL_FIELD(ce_heading_sigma),
-      CARRT_REAL_FIELD(polish),          CARRT_UINT_FIELD(polish_rounds)};
-  return fields;
-}
-#undef CARRT_REAL_FIELD
-#undef CARRT_UINT_FIELD
-
 void apply_block(const json& block, const std::string& path, PlannerSettings& s) {
   if (!block.is_object()) fail(path, "must be an object of planner settings");
   for (const auto& [k, v] : block.items()) {
@@ -446,10 +407,6 @@ JobOutput run_carrt_job(const PreparedScenario& s, const Suite& suite, const Job
   const PlannerKind kind = parse_carrt_label(key.planner).kind;
   PlannerSettings ps = planner_settings(suite, key.planner);
   ps.seed = key.seed;
-  // The log names the N_iter and rewire factor that ran, not 0.
-  ps.ce_iterations = ce_iterations_for(ps, kind);
-  const auto* arms = std::get_if<ArmScenario>(&s.scenario);
-  ps.rewire_factor = rewire_factor_for(ps, kind, arms ? arms->dim() : 2);
   JobOutput o;
   o.key = key;
   PlanResult r;
@@ -485,7 +442,9 @@ JobOutput run_carrt_job(const PreparedScenario& s, const Suite& suite, const Job
     o.cost = r.cost;
     o.path_length = path_length(r.path);
   }
-  for (const auto& f : setting_fields()) o.settings[f.name] = fmt(f.get(ps));
+  // The log names the settings that ran (N_iter and the rewire factor resolved
+  // by the planner, not 0).
+  for (const auto& f : setting_fields()) o.settings[f.name] = fmt(f.get(r.settings));
   o.settings["planner"] = key.planner;
   return o;
 }

@@ -126,6 +126,15 @@ nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_n
   j["budget_s"] = settings.time_limit_s;
   if (settings.max_iterations != std::numeric_limits<std::uint64_t>::max())
     j["max_iterations"] = settings.max_iterations;
+  // Every parameter that shaped the solve, as it ran (0s resolved), so a result
+  // file alone says how to reproduce it (with the scenario, seed and threads).
+  auto ran = nlohmann::json::object();
+  for (const auto& f : setting_fields()) {
+    const double v = f.get(r.settings);
+    ran[f.name] = f.integer ? nlohmann::json(static_cast<std::uint64_t>(v)) : nlohmann::json(v);
+  }
+  ran["threads"] = settings.threads;
+  j["settings"] = ran;
   j["solved"] = r.solved;
   j["cost"] = r.solved ? nlohmann::json(r.cost) : nlohmann::json(nullptr);
   j["path"] = r.path;

@@ -1,6 +1,8 @@
 #include "carrt/engine/settings.hpp"
 
 #include <cmath>
+#include <type_traits>
+#include <utility>
 
 #include "carrt/engine/errors.hpp"
 
@@ -38,6 +40,51 @@ std::string_view planner_name(PlannerKind kind) {
 unsigned ce_iterations_for(const PlannerSettings& settings, PlannerKind kind) {
   if (settings.ce_iterations > 0) return settings.ce_iterations;
   return kind == PlannerKind::CarrtM ? kCeIterationsMotion : kCeIterationsWaypoints;
+}
+
+namespace {
+template <auto Member>
+SettingField real_field(const char* name) {
+  return {name, false, [](PlannerSettings& s, double v) { s.*Member = v; },
+          [](const PlannerSettings& s) { return s.*Member; }};
+}
+template <auto Member>
+SettingField integer_field(const char* name) {
+  using T = std::remove_reference_t<decltype(std::declval<PlannerSettings&>().*Member)>;
+  return {name, true, [](PlannerSettings& s, double v) { s.*Member = static_cast<T>(v); },
+          [](const PlannerSettings& s) { return static_cast<double>(s.*Member); }};
+}
+}  // namespace
+
+std::span<const SettingField> setting_fields() {
+  using S = PlannerSettings;
+  static const SettingField fields[] = {
+      real_field<&S::range>("range"),
+      real_field<&S::rewire_factor>("rewire_factor"),
+      real_field<&S::max_near_radius>("max_near_radius"),
+      real_field<&S::goal_bias>("goal_bias"),
+      real_field<&S::ce_threshold>("ce_threshold"),
+      integer_field<&S::ce_primitives>("ce_primitives"),
+      real_field<&S::ce_elite_near>("ce_elite_near"),
+      real_field<&S::ce_elite>("ce_elite"),
+      integer_field<&S::ce_samples>("ce_samples"),
+      integer_field<&S::ce_iterations>("ce_iterations"),
+      real_field<&S::ce_init_sigma>("ce_init_sigma"),
+      real_field<&S::ce_min_sigma>("ce_min_sigma"),
+      real_field<&S::u_max>("u_max"),
+      real_field<&S::ce_heading_sigma>("ce_heading_sigma"),
+      real_field<&S::ce_sampling_share>("ce_sampling_share"),
+      real_field<&S::ce_sampling_elite>("ce_sampling_elite"),
+      real_field<&S::ce_sampling_smoothing>("ce_sampling_smoothing"),
+      real_field<&S::ce_sampling_min_sigma>("ce_sampling_min_sigma"),
+      integer_field<&S::ce_sampling_archive>("ce_sampling_archive"),
+      integer_field<&S::scerrt_components>("scerrt_components"),
+      integer_field<&S::tcerrt_waypoints>("tcerrt_waypoints"),
+      integer_field<&S::max_vertices>("max_vertices"),
+      real_field<&S::polish>("polish"),
+      integer_field<&S::polish_rounds>("polish_rounds"),
+  };
+  return fields;
 }
 
 double rewire_factor_for(const PlannerSettings& settings, PlannerKind kind, std::size_t dimension) {

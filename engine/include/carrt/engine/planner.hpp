@@ -1517,6 +1517,7 @@ class Planner {
   // ---- Result ---------------------------------------------------------------
   PlanResult result() const {
     PlanResult r;
+    r.settings = s_;
     r.stats = stats_;
     r.stats.vertices_te = tree_.size();
     r.stats.vertices_t = vertices_t_;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "carrt/engine/profile.hpp"
+#include "carrt/engine/settings.hpp"
 
 namespace carrt {
 
@@ -78,6 +79,10 @@ struct PlanResult {
   std::vector<TraceEntry> trace;
   std::vector<Checkpoint> checkpoints;  // one per PlannerSettings::checkpoints_s entry
   SolveStats stats;
+  // The settings as the planner ran them: rewire_factor and ce_iterations
+  // resolved from 0 to the planner's own values (rewire_factor_for,
+  // ce_iterations_for), threads as requested.
+  PlannerSettings settings;
   TreeDump tree;                               // empty unless requested
   Profile profile;                             // per-phase totals (profile.enabled)
   std::vector<ProfileSample> profile_samples;  // every profile_every iterations

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -104,6 +105,21 @@ struct PlannerSettings {
   /// docs/planners.md). Thread-safe (const, no state); O(1).
   void validate() const;
 };
+
+/// One tunable PlannerSettings field by its name, for whoever reads or writes
+/// settings by name (benchmark suites, result files). Values pass as double:
+/// every integer field is exact below 2^53.
+struct SettingField {
+  const char* name;
+  bool integer;
+  void (*set)(PlannerSettings&, double);
+  double (*get)(const PlannerSettings&);
+};
+
+/// The fields that shape a solve besides its limits, seed, threads and
+/// diagnostics: RRT*, CARRT* and SCERRT*/TCERRT* parameters, max_vertices and
+/// the polish. Static storage; thread-safe.
+std::span<const SettingField> setting_fields();
 
 /// N_iter of CARRT*(W) when PlannerSettings::ce_iterations is 0.
 inline constexpr unsigned kCeIterationsWaypoints = 10;
