@@ -3,7 +3,9 @@
 scenarios and on the generated held-out set give one table per planner and
 deadline with a row per config; each config's settings reach its solves; an
 unchanged config is not rerun, a changed one is; bad input exits 2 with a
-message and no traceback.
+message and no traceback. Also the held-out arm scenarios of
+tools/make_arm_heldout.py: the same files for a seed, each loaded and planned
+by the engine, the path checked by tools/check_result.py.
 
     param_study_test.py --carrt CARRT --source-dir SRC --work-dir DIR
 """
@@ -74,6 +76,26 @@ def main():
     names = ["g1", "g2", "g3", "g4", "t5", "t6", "t7", "t8"]
     if "| config | " + " | ".join(names) + " | mean integral | mean mechanical_work |" not in text:
         sys.exit("the held-out table lacks the eight generated scenarios:\n" + text)
+
+    # Held-out one-arm scenarios: deterministic, loadable, plannable, checked.
+    gen = [sys.executable, os.path.join(a.source_dir, "tools", "make_arm_heldout.py"), "--count", "2"]
+    arms = [os.path.join(a.work_dir, d) for d in ("arms-a", "arms-b")]
+    files = [run(gen + ["--out-dir", d]).stdout.split() for d in arms]
+    if len(files[0]) != 2:
+        sys.exit("make_arm_heldout.py --count 2 wrote %r" % files[0])
+    for x, y in zip(*files):
+        with open(x) as f, open(y) as g:
+            if f.read() != g.read():
+                sys.exit("make_arm_heldout.py wrote different scenarios for the same seed: %s, %s" % (x, y))
+    checker = os.path.join(a.source_dir, "tools", "check_result.py")
+    for f in files[0]:
+        res = f + ".result.json"
+        run([a.carrt, "plan", f, "--planner", "rrtstar", "--iterations", "1500", "--time", "100",
+             "--threads", "1", "--quiet", "--out", res])
+        run([sys.executable, checker, f, res])
+    p = run(gen + ["--out-dir", arms[0], "--count", "0"], want_rc=2)
+    if "--count" not in p.stderr or "Traceback" in p.stderr:
+        sys.exit("no clear message for --count 0: %r" % p.stderr)
 
     bad = os.path.join(a.work_dir, "bad")
     one = ["--out", bad, "--scenarios", shipped[0], "--planners", "carrt-w", "--seeds", "1",
