@@ -512,19 +512,30 @@ TEST(ArmProblemTest, CarrtMIsRejectedAndRrtStarSolvesReproducibly) {
   EXPECT_FALSE(check_path(s, wrong).valid);
 }
 
-TEST(ArmProblemTest, RewireFactorZeroIsOmplsDefaultInJointSpace) {
-  // The planar default (1.5) would mean 1.5^5 = 7.6x the Near candidates here.
+TEST(ArmProblemTest, RewireFactorZeroIsTheSpreadOneForOneArmAndOmplsForTwo) {
+  // One arm (5-D): 1.5, as in the plane (1.5^5 = 7.6x OMPL's Near candidates).
   const ArmScenario s = arm_scenario_from_json(toy_json());
   PlannerSettings settings = toy_settings();
   const PlanResult own = plan(s, PlannerKind::RrtStar, settings);
-  settings.rewire_factor = kRewireFactorOther;
+  settings.rewire_factor = kRewireFactorSpread;
   const PlanResult same = plan(s, PlannerKind::RrtStar, settings);
-  settings.rewire_factor = kRewireFactorPlanar;
+  settings.rewire_factor = kRewireFactorOther;
   const PlanResult other = plan(s, PlannerKind::RrtStar, settings);
   ASSERT_TRUE(own.solved);
+  EXPECT_EQ(own.settings.rewire_factor, kRewireFactorSpread);
   EXPECT_EQ(own.path, same.path);
   EXPECT_EQ(own.cost, same.cost);
   EXPECT_NE(own.path, other.path);
+  // Two arms (10-D): OMPL's 1.1; 1.5 would be 58x the candidates.
+  const auto two = load_any_scenario(std::string(CARRT_SCENARIO_DIR) + "/p3-toy-2arm.json");
+  settings = toy_settings();
+  const PlanResult own2 = plan(two, PlannerKind::CarrtW, settings);
+  settings.rewire_factor = kRewireFactorOther;
+  const PlanResult same2 = plan(two, PlannerKind::CarrtW, settings);
+  EXPECT_EQ(own2.settings.rewire_factor, kRewireFactorOther);
+  EXPECT_EQ(own2.path, same2.path);
+  EXPECT_EQ(own2.cost, same2.cost);
+  EXPECT_EQ(own2.stats.vertices_te, same2.stats.vertices_te);
 }
 
 class ArmCli : public test::TempDirTest {};

@@ -332,12 +332,14 @@ TEST(Settings, RewireFactorZeroMeansThePlannersDefaultForTheSpace) {
   PlannerSettings st;
   EXPECT_EQ(st.rewire_factor, 0.0);
   for (const auto kind : {PlannerKind::RrtStar, PlannerKind::CarrtW, PlannerKind::CarrtM}) {
-    EXPECT_EQ(rewire_factor_for(st, kind, 2), kRewireFactorPlanar);
-    EXPECT_EQ(rewire_factor_for(st, kind, 5), kRewireFactorOther);
+    EXPECT_EQ(rewire_factor_for(st, kind, 2), kRewireFactorSpread);
+    EXPECT_EQ(rewire_factor_for(st, kind, 5), kRewireFactorSpread);
     EXPECT_EQ(rewire_factor_for(st, kind, 10), kRewireFactorOther);
   }
-  for (const auto kind : {PlannerKind::Rrt, PlannerKind::Scerrt, PlannerKind::Tcerrt})
+  for (const auto kind : {PlannerKind::Rrt, PlannerKind::Scerrt, PlannerKind::Tcerrt}) {
     EXPECT_EQ(rewire_factor_for(st, kind, 2), kRewireFactorOther);
+    EXPECT_EQ(rewire_factor_for(st, kind, 5), kRewireFactorOther);
+  }
   st.rewire_factor = 1.3;
   EXPECT_EQ(rewire_factor_for(st, PlannerKind::CarrtW, 2), 1.3);
   EXPECT_EQ(rewire_factor_for(st, PlannerKind::Scerrt, 10), 1.3);
@@ -358,7 +360,7 @@ TEST(Settings, RewireFactorZeroMeansThePlannersDefaultForTheSpace) {
     const double factor = rewire_factor_for(PlannerSettings{}, kind, 2);
     const auto same = solve(kind, factor),
                other = solve(
-                   kind, factor == kRewireFactorPlanar ? kRewireFactorOther : kRewireFactorPlanar);
+                   kind, factor == kRewireFactorSpread ? kRewireFactorOther : kRewireFactorSpread);
     EXPECT_EQ(own.cost, same.cost);
     EXPECT_EQ(own.path, same.path);
     EXPECT_EQ(own.stats.vertices_te, same.stats.vertices_te);

@@ -389,9 +389,9 @@ int main(int argc, char** argv) {
   plan->add_option("--dump-tree", po.dump_tree,
                    "Write both trees (T and T_e) as JSON here, for `carrt render --tree`");
   plan->add_option("--range", po.settings.range, "Steering range rho")->capture_default_str();
-  plan->add_option(
-          "--rewire-factor", po.settings.rewire_factor,
-          "gamma / gamma* of Theorem 3 (0: 1.5 for rrtstar, carrt-w, carrt-m in 2-D; else 1.1)")
+  plan->add_option("--rewire-factor", po.settings.rewire_factor,
+                   "gamma / gamma* of Theorem 3 (0: 1.5 for rrtstar, carrt-w, carrt-m in 2-D and "
+                   "one arm; else 1.1)")
       ->capture_default_str();
   plan->add_option("--max-near-radius", po.settings.max_near_radius,
                    "Cap on Near's radius, metres (0: none)")

@@ -91,7 +91,8 @@ double rewire_factor_for(const PlannerSettings& settings, PlannerKind kind, std:
   if (settings.rewire_factor > 0) return settings.rewire_factor;
   const bool spread = kind == PlannerKind::RrtStar || kind == PlannerKind::CarrtW ||
                       kind == PlannerKind::CarrtM;  // samples not focused on the best paths
-  return spread && dimension == 2 ? kRewireFactorPlanar : kRewireFactorOther;
+  return spread && dimension <= kRewireFactorSpreadMaxDim ? kRewireFactorSpread
+                                                          : kRewireFactorOther;
 }
 
 namespace {

@@ -129,18 +129,23 @@ inline constexpr unsigned kCeIterationsWaypoints = 10;
 /// changed nothing at 0.5-1 s (docs/results.md, "Parameter study").
 inline constexpr unsigned kCeIterationsMotion = 3;
 
-/// rewire_factor of RRT*, CARRT*(W) and CARRT*(M) on planar (2-D) problems when
-/// PlannerSettings::rewire_factor is 0. A Near set holds about rewire_factor^d log n
-/// vertices, so 1.5 costs 1.5^2 = 2.25x the candidates per iteration in the plane;
-/// on held-out and shared costmaps and terrains it lowered these planners' median
-/// costs at 1 s on every scenario, and on most at 0.2-0.5 s (docs/results.md, "The
-/// rewiring radius").
-inline constexpr double kRewireFactorPlanar = 1.5;
+/// rewire_factor of RRT*, CARRT*(W) and CARRT*(M) (planners whose samples are
+/// spread over the space) in state spaces of up to kRewireFactorSpreadMaxDim
+/// dimensions when PlannerSettings::rewire_factor is 0. A Near set holds about
+/// rewire_factor^d log n vertices, so 1.5 costs 2.25x the candidates per
+/// iteration in the plane and 7.6x in one arm's 5-D joint space; it lowered these
+/// planners' median costs at 1 s on every held-out and shared costmap and
+/// terrain, and on most at 0.2-0.5 s; on one arm at 3 s on all 11 shipped and
+/// held-out scenarios, at 1 s on 9-10 (docs/results.md, "The rewiring radius").
+inline constexpr double kRewireFactorSpread = 1.5;
+/// The largest state-space dimension kRewireFactorSpread is the default in: the
+/// plane and one arm. Two arms (10-D, 58x the candidates) keep kRewireFactorOther.
+inline constexpr std::size_t kRewireFactorSpreadMaxDim = 5;
 /// rewire_factor otherwise when it is 0: OMPL's default. SCERRT* and TCERRT* already
 /// concentrate their samples (and so their Near sets) around the best paths, and 1.5
-/// made their medians higher on 13 of the 15 shared scenarios at 1 s; in the arms'
-/// 5-D and 10-D joint spaces 1.5 means 7.6x / 58x the candidates, and on the 10-D
-/// arms it delayed first solutions.
+/// made their medians higher on 13 of the 15 shared scenarios at 1 s; in the two
+/// arms' 10-D joint space 1.5 means 58x the candidates, and it delayed first
+/// solutions.
 inline constexpr double kRewireFactorOther = 1.1;
 
 /// The rewire_factor `kind` runs with in a `dimension`-D state space: `settings`'
