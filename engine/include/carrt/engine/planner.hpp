@@ -160,6 +160,7 @@ class Planner {
     const double zeta = std::pow(std::numbers::pi, d / 2) / std::tgamma(d / 2 + 1);
     gamma_ = s_.rewire_factor * std::pow(2 * (1 + 1 / d), 1 / d) *
              std::pow(problem_.free_volume() / zeta, 1 / d);
+    near_cap_ = s_.max_near_radius > 0 ? s_.max_near_radius : kInf;
     const auto workers = static_cast<std::size_t>(arena_.max_concurrency());
     // The CE baselines' sampler is sequential state (refitted on every new best path,
     // TCERRT*'s trajectory queue), so they grow on the solving thread only.
@@ -367,8 +368,7 @@ class Planner {
   /// the paper's Near allows any r up to the formula, and Karaman and Frazzoli's
   /// RRT* and OMPL's cap it at the steering range.
   double radius_for(double n) const {
-    const double r = gamma_ * std::pow(std::log(n) / n, 1.0 / D);
-    return s_.max_near_radius > 0 ? std::min(r, s_.max_near_radius) : r;
+    return std::min(gamma_ * std::pow(std::log(n) / n, 1.0 / D), near_cap_);
   }
   const spatial::KdIndex<D>& index_t() const { return carrt() ? index_t_ : index_te_; }
   double edge_cost(const State& a, const State& b) const {
@@ -1568,6 +1568,7 @@ class Planner {
   spatial::KdIndex<D> index_t_;   // T only (Nearest); unused unless CARRT*
   tbb::task_arena arena_;
   double gamma_ = 0;
+  double near_cap_ = kInf;  // max_near_radius, or no cap
   std::uint64_t vertices_t_ = 0;
   std::uint32_t best_goal_ = kNoVertex;
   double best_cost_ = kInf;
