@@ -33,14 +33,14 @@ def draw_q(rng, side, margin=0.1):
     return q
 
 
-def free(q, boxes, fixed):
-    return nao_arm.configuration_collision(["right"], q, boxes, fixed) is None
+def free(side, q, boxes, fixed=()):
+    return nao_arm.configuration_collision([side], q, boxes, list(fixed)) is None
 
 
 def line_blocked(a, b, boxes, fixed):
     for k in range(1, LINE_CHECKS):
         t = k / LINE_CHECKS
-        if not free([x + t * (y - x) for x, y in zip(a, b)], boxes, fixed):
+        if not free("right", [x + t * (y - x) for x, y in zip(a, b)], boxes, fixed):
             return True
     return False
 
@@ -58,10 +58,10 @@ def make(rng, name):
         boxes = [(tuple(o["min"]), tuple(o["max"])) for o in (table, block)]
         left = draw_q(rng, "left")
         fixed = [("left", left)]
-        if not free_left(left, boxes):
+        if not free("left", left, boxes):
             continue
         start, goal = draw_q(rng, "right"), draw_q(rng, "right")
-        if not (free(start, boxes, fixed) and free(goal, boxes, fixed)):
+        if not (free("right", start, boxes, fixed) and free("right", goal, boxes, fixed)):
             continue
         if not line_blocked(start, goal, boxes, fixed):
             continue
@@ -76,10 +76,6 @@ def make(rng, name):
             "cost": {"type": "arm_energy", "model": "abs", "epsilon": 0.01},
         }
     raise SystemExit(f"make_arm_heldout.py: no scenario for {name} in 10000 draws")
-
-
-def free_left(q, boxes):
-    return nao_arm.configuration_collision(["left"], q, boxes, []) is None
 
 
 def main():
