@@ -13,16 +13,9 @@ import argparse
 import csv
 import os
 import shutil
-import subprocess
 import sys
 
-
-def run(cmd, want_rc=0):
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != want_rc:
-        sys.exit("%s: exit %d, expected %d\n%s%s" % (" ".join(cmd), p.returncode, want_rc,
-                                                      p.stdout, p.stderr))
-    return p
+from script_test_support import run
 
 
 def costs(out, config):

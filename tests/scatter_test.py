@@ -9,16 +9,9 @@ tools/check_result.py; bad arguments exit 2 with a message.
 import argparse
 import json
 import os
-import subprocess
 import sys
 
-
-def run(cmd, want_rc=0):
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != want_rc:
-        sys.exit("%s: exit %d, expected %d\n%s%s" % (" ".join(cmd), p.returncode, want_rc,
-                                                      p.stdout, p.stderr))
-    return p
+from script_test_support import run
 
 
 def main():
