@@ -8,6 +8,7 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <type_traits>
 
 #include "carrt/engine/api.hpp"
 #include "carrt/engine/choose_parent.hpp"
@@ -164,13 +165,52 @@ TEST(TreeInvariants, CarrtKeepsExtraBranchesInTe) {
 
 // A high-cost ridge across the straight line from (-5, 0) to (5, 0) that can be
 // walked around at |y| > 1.5.
-PlaneScenario ridge() {
-  auto map = test::grid_from(121, 121, -15, 15, [](double x, double y) {
+kernels::Grid2 ridge_map() {
+  return test::grid_from(121, 121, -15, 15, [](double x, double y) {
     const double across = 5.0 * std::exp(-x * x / 0.3);
     const double extent = 1.0 / (1.0 + std::exp(4.0 * (std::abs(y) - 1.5)));
     return 0.1 + across * extent;
   });
-  return test::plane_scenario(std::move(map), {-5, 0}, {5, 0}, 0.5);
+}
+PlaneScenario ridge() { return test::plane_scenario(ridge_map(), {-5, 0}, {5, 0}, 0.5); }
+
+TEST(PreparedRankMap, IsUsedOnlyForItsOwnMapAndChangesNothing) {
+  // Loaded scenarios come with the CE ranking copy of their map, so a solve does
+  // not rebuild it inside its budget; a scenario whose map was replaced after
+  // the copy was made must not rank with the old one.
+  const PlaneScenario loaded = load_scenario(std::string(CARRT_SCENARIO_DIR) + "/p1-s1.json");
+  ASSERT_TRUE(loaded.rank_map);
+  EXPECT_EQ(loaded.rank_of, loaded.map);
+  EXPECT_EQ(make_integral_problem(loaded).objective.rank_map, loaded.rank_map);
+
+  auto s = bumpy_with_obstacles(CostType::Integral);
+  EXPECT_FALSE(s.rank_map);  // built in code: each problem makes its own
+  const auto fresh = make_integral_problem(s);
+  s.prepare_rank_map();
+  const auto prepared = make_integral_problem(s);
+  EXPECT_EQ(prepared.objective.rank_map, s.rank_map);
+  if constexpr (std::is_same_v<kernels::RankGrid2, kernels::Grid2>)
+    EXPECT_EQ(fresh.objective.rank_map, s.map);  // the x86-64 baseline ranks with the map itself
+  else
+    EXPECT_NE(fresh.objective.rank_map, s.rank_map);  // a copy of its own
+
+  PlaneScenario replaced = s;
+  replaced.map = std::make_shared<const kernels::Grid2>(ridge_map());
+  const auto other = make_integral_problem(replaced);
+  EXPECT_NE(other.objective.rank_map, s.rank_map);
+  EXPECT_NE(make_work_problem(replaced).objective.rank_height, s.rank_map);
+  EXPECT_EQ(make_work_problem(s).objective.rank_height, s.rank_map);
+
+  // The same CE ranking either way: the solves are bit-identical.
+  for (const PlannerKind kind : {PlannerKind::CarrtW, PlannerKind::CarrtM}) {
+    Planner a(fresh, kind, iterations(300));
+    Planner b(prepared, kind, iterations(300));
+    const PlanResult ra = a.solve(), rb = b.solve();
+    EXPECT_EQ(ra.path, rb.path);
+    EXPECT_EQ(ra.cost, rb.cost);
+    EXPECT_EQ(ra.stats.ce_extensions, rb.stats.ce_extensions);
+    EXPECT_GT(ra.stats.ce_extensions, 0u);
+  }
 }
 
 class CeExtend : public ::testing::TestWithParam<PlannerKind> {};

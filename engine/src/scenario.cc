@@ -398,6 +398,7 @@ PlaneScenario scenario_from_json(const json& j, const std::filesystem::path& bas
                "unknown cost type '" + ct + "' (expected \"integral\" or \"mechanical_work\")");
   }
   s.validate();
+  s.prepare_rank_map();
   return s;
 }
 

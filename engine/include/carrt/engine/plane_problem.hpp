@@ -201,10 +201,15 @@ PlaneProblem<O> make_plane_problem(const PlaneScenario& s, O objective) {
   return p;
 }
 
+/// The scenario's prepared ranking copy of its map, or a new one.
+inline std::shared_ptr<const kernels::RankGrid2> rank_grid_of(const PlaneScenario& s) {
+  return s.rank_map && s.rank_of == s.map ? s.rank_map : kernels::make_rank_grid(s.map);
+}
+
 inline IntegralProblem make_integral_problem(const PlaneScenario& s) {
   IntegralObjective o;
   o.map = s.map;
-  o.rank_map = kernels::make_rank_grid(s.map);
+  o.rank_map = rank_grid_of(s);
   o.epsilon = s.epsilon;
   o.min_cost = s.map->min_value();
   return make_plane_problem(s, std::move(o));
@@ -213,7 +218,7 @@ inline IntegralProblem make_integral_problem(const PlaneScenario& s) {
 inline WorkProblem make_work_problem(const PlaneScenario& s) {
   MechanicalWorkObjective o;
   o.height = s.map;
-  o.rank_height = kernels::make_rank_grid(s.map);
+  o.rank_height = rank_grid_of(s);
   o.params = s.work;
   o.params.epsilon = s.epsilon;
   return make_plane_problem(s, std::move(o));

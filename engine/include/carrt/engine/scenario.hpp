@@ -40,10 +40,23 @@ struct PlaneScenario {
   double epsilon = 0.01;                      // length regulariser, cost per metre
   kernels::MechanicalWorkParams work;         // used when cost_type == MechanicalWork
   std::shared_ptr<const kernels::Grid2> map;  // cost map or height map
+  /// The map's CE ranking copy (kernels::make_rank_grid), made by the loader so
+  /// that a solve does not rebuild it inside its budget: on a virtual machine
+  /// writing the fresh pages of a 301 x 301 map's copy took ~1 ms of every
+  /// solve (docs/performance.md). Used only while `rank_of` is `map`; otherwise
+  /// each problem builds its own. prepare_rank_map() sets both.
+  std::shared_ptr<const kernels::RankGrid2> rank_map;
+  std::shared_ptr<const kernels::Grid2> rank_of;
 
   /// Throws InputError naming the problem (bounds, start/goal placement, map values).
   /// O(obstacles + map cells); thread-safe (const).
   void validate() const;
+  /// Builds rank_map for the current map (O(map cells)), for scenarios built in
+  /// code that are solved more than once.
+  void prepare_rank_map() {
+    rank_map = map ? kernels::make_rank_grid(map) : nullptr;
+    rank_of = map;
+  }
 };
 
 /// Reads and validates a scenario file; grid files are resolved relative to it.
