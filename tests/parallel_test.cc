@@ -100,6 +100,43 @@ INSTANTIATE_TEST_SUITE_P(AllPlanners, ParallelGrowth,
                                                                                        : "_work");
                          });
 
+// The look-ahead CE_Extend (run during a fragment's insertion for the next
+// sample): on a start where CE_Extends follow each other, some are used and
+// some discarded (the next sample's nearest vertex was another), and the trees
+// are still those of one worker, profiled or not, on both objectives.
+TEST(ParallelLookAhead, IsUsedOrDiscardedWithoutChangingTheTrees) {
+  const auto s = load_scenario(std::string(CARRT_SCENARIO_DIR) + "/shared/p1o-s1.json");
+  const auto w = load_scenario(std::string(CARRT_SCENARIO_DIR) + "/p2-s3.json");
+  std::uint64_t used = 0, discarded = 0;
+  auto run = [&](const auto& problem, PlannerKind kind) {
+    Planner one(problem, kind, iterations(400, 1, 1));
+    const PlanResult r1 = one.solve();
+    for (const bool profile : {false, true}) {
+      auto settings = iterations(400, 2, 1);
+      settings.profile = profile;
+      Planner two(problem, kind, settings);
+      const PlanResult r2 = two.solve();
+      expect_same_trees<decltype(problem)>(one.tree(), two.tree());
+      EXPECT_EQ(r1.path, r2.path) << planner_name(kind);
+      EXPECT_EQ(r1.stats.ce_extensions, r2.stats.ce_extensions);
+      EXPECT_EQ(r1.stats.look_ahead_used + r1.stats.look_ahead_discarded, 0u);
+      EXPECT_LE(r2.stats.look_ahead_used, r2.stats.ce_extensions);
+      used += r2.stats.look_ahead_used;
+      discarded += r2.stats.look_ahead_discarded;
+      if (profile) {  // a discarded look-ahead's time is not counted as CE work
+        EXPECT_EQ(r2.profile.phases[static_cast<std::size_t>(Phase::CeExtend)].calls,
+                  r2.stats.ce_extensions);
+      }
+    }
+  };
+  for (const auto kind : {PlannerKind::CarrtW, PlannerKind::CarrtM}) {
+    run(make_integral_problem(s), kind);
+    run(make_work_problem(w), kind);
+  }
+  EXPECT_GT(used, 0u);
+  EXPECT_GT(discarded, 0u);
+}
+
 // Same seed: the same path for 1, 2 and 3 workers (3 oversubscribes this
 // machine) and for rounds of 1, 3 and 64 samples; another seed differs.
 TEST(ParallelDeterminism, SameSeedSamePathForAnyThreadCountAndRoundSize) {

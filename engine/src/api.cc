@@ -178,6 +178,10 @@ nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_n
                 {"time_s", r.stats.time_s}};
   if (r.stats.speculations_replayed > 0)
     j["stats"]["speculations_replayed"] = r.stats.speculations_replayed;
+  if (r.stats.look_ahead_used + r.stats.look_ahead_discarded > 0) {
+    j["stats"]["look_ahead_used"] = r.stats.look_ahead_used;
+    j["stats"]["look_ahead_discarded"] = r.stats.look_ahead_discarded;
+  }
   if (r.stats.commit_s > 0) {
     j["stats"]["speculate_s"] = r.stats.speculate_s;
     j["stats"]["commit_s"] = r.stats.commit_s;

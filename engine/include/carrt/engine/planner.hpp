@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <array>
@@ -274,6 +275,28 @@ class Planner {
     PhaseProfiler& prof;
     kernels::Rng& rng;
     Scratch& s;
+    const std::atomic<bool>* stop = nullptr;  // a look-ahead CE_Extend's own stop (LateCe)
+  };
+
+  /// A CE_Extend for the next sample, run on a worker while the commit inserts
+  /// the current CE_Extend's fragment points (serial work that leaves the other
+  /// workers idle). Its inputs are copies (the guessed nearest position, x_rand and
+  /// the sample's stream after Sample), so it never reads the trees while the
+  /// commit writes them. The commit uses its outcome only when the sample's live
+  /// nearest vertex sits at exactly that position: the sequential algorithm then
+  /// runs the same CE_Extend, so results stay those of one thread.
+  struct LateCe {
+    bool pending = false;     // started for `index` and not yet taken or discarded
+    bool running = false;     // its task not yet waited for
+    std::uint64_t index = 0;  // the sample it is for
+    State from{}, to{};
+    kernels::Rng rng{0};
+    CeOutcome out;
+    std::size_t slot = 0;  // the worker that ran it, and what its profile spent on it
+    Profile mark, spent;
+    std::atomic<bool> stop{false};
+    std::optional<tsan::ForkJoin> region;
+    tbb::task_group tasks;
   };
 
   /// One insertion point prepared against the frozen trees.
@@ -321,10 +344,12 @@ class Planner {
   Profile merged_profile() const {
     Profile p = prof_.profile;
     for (const auto& w : workers_) p.add(w.profile);
+    for (const auto& o : owed_) p.discard(o);  // not yet settled (mid-round snapshots)
     return p;
   }
 
   void snapshot() {
+    wait_look_ahead();  // its worker's profile is being written while it runs
     ProfileSample p;
     p.iterations = stats_.iterations;
     p.t = elapsed();
@@ -356,6 +381,10 @@ class Planner {
   bool carrt() const { return kind_ == PlannerKind::CarrtW || kind_ == PlannerKind::CarrtM; }
   bool out_of_time() const {
     return cancel_.load(std::memory_order_relaxed) || Clock::now() >= deadline_;
+  }
+  /// out_of_time(), or a look-ahead CE_Extend told to stop (c.stop).
+  bool ce_stopped(const Ctx& c) const {
+    return out_of_time() || (c.stop && c.stop->load(std::memory_order_relaxed));
   }
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
   bool at_cap() const { return s_.max_vertices > 0 && tree_.size() >= s_.max_vertices; }
@@ -413,12 +442,20 @@ class Planner {
       });
     }
     const auto t_commit = Clock::now();
+    round_first_ = first;
+    round_size_ = n;
     std::size_t committed = 0;
-    for (; committed < n && !out_of_time(); ++committed) {
-      if (s_.trace) prof_.set_tracing(trace_this_iteration(stats_.iterations));
-      iterate(stats_.iterations, specs_[committed].done ? &specs_[committed] : nullptr);
-      finish_iteration();
+    {
+      // No look-ahead outlives the commit: the next speculation needs the workers.
+      const LookAheadJoin join(*this);
+      for (; committed < n && !out_of_time(); ++committed) {
+        if (s_.trace) prof_.set_tracing(trace_this_iteration(stats_.iterations));
+        iterate(stats_.iterations, specs_[committed].done ? &specs_[committed] : nullptr);
+        finish_iteration();
+      }
     }
+    settle_discards();
+    round_size_ = 0;
     const auto t_end = Clock::now();
     const double speculated = std::chrono::duration<double>(t_commit - t_begin).count();
     stats_.speculate_s += speculated;
@@ -557,13 +594,18 @@ class Planner {
     if (s_.max_vertices > 0 && frozen_size_ >= s_.max_vertices) return;  // it stopped after Nearest
     ++stats_replayed_;
     if (!workers_[sp.slot].enabled()) return;
-    Profile& w = workers_[sp.slot].profile;
-    for (std::size_t i = 0; i < w.phases.size(); ++i) {
-      w.phases[i].time_s -= sp.spent.phases[i].time_s;
-      w.phases[i].calls -= sp.spent.phases[i].calls;
-      w.phases[i].items -= sp.spent.phases[i].items;
+    // Owed, not subtracted now: a look-ahead CE_Extend may be timing itself on
+    // that worker's profiler (settled after the commit, settle_discards).
+    if (owed_.size() != workers_.size()) owed_.resize(workers_.size());
+    owed_[sp.slot].add(sp.spent);
+  }
+
+  /// Takes the discarded speculations' work out of the workers' phase totals.
+  void settle_discards() {
+    for (std::size_t slot = 0; slot < owed_.size(); ++slot) {
+      workers_[slot].profile.discard(owed_[slot]);
+      owed_[slot] = Profile{};
     }
-    w.discarded_s += sp.spent.total_time_s();
   }
 
   /// Choose_Parent for m.x in the frozen trees, and the edge costs and checks
@@ -682,15 +724,7 @@ class Planner {
     std::uint32_t nearest;
     if (sp) {
       x_rand = sp->x_rand;
-      nearest = sp->nearest;
-      double best = distance2(x_rand, tree_.pos[nearest]);
-      for (const auto u : t_added_) {
-        const double d2 = distance2(x_rand, tree_.pos[u]);
-        if (d2 < best) {
-          best = d2;
-          nearest = u;
-        }
-      }
+      nearest = live_nearest(x_rand, sp->nearest);
       if (nearest != sp->nearest || at_cap()) {
         discard(*sp);
         sp = nullptr;
@@ -700,15 +734,127 @@ class Planner {
       auto scope = prof_.scope(Phase::Nearest, 1);
       nearest = index_t().nearest(x_rand.data());
     }
+    const CeOutcome* ahead = take_look_ahead(index, nearest, x_rand);
     if (at_cap()) {
       refine(c, x_rand);
       return;
     }
     if (carrt() && distance(tree_.pos[nearest], x_rand) > s_.ce_threshold) {
-      if (extend_long(c, sp, nearest, x_rand)) return;
+      if (extend_long(c, sp, nearest, x_rand, ahead, index)) return;
     }
     extend_standard(c, sp, nearest, x_rand);
   }
+
+  /// Nearest(T) now for a sample whose frozen answer is `frozen`: that vertex
+  /// unless one that joined T in this round (a short list, scanned) is closer.
+  std::uint32_t live_nearest(const State& x, std::uint32_t frozen) const {
+    std::uint32_t nearest = frozen;
+    double best = distance2(x, tree_.pos[nearest]);
+    for (const auto u : t_added_) {
+      const double d2 = distance2(x, tree_.pos[u]);
+      if (d2 < best) {
+        best = d2;
+        nearest = u;
+      }
+    }
+    return nearest;
+  }
+
+  // ---- Look-ahead CE_Extend (LateCe) -----------------------------------------
+  /// Starts the next sample's CE_Extend on a worker, before the commit inserts
+  /// the current fragment, if that sample is in this round and will most likely
+  /// need one: its nearest vertex of T now, or the first fragment point (which
+  /// joins T first) if that is closer, is farther than ce_threshold.
+  void start_look_ahead(std::uint64_t next, const State& first_piece) {
+    if (!parallel_ || next < round_first_ || next >= round_first_ + round_size_) return;
+    if (late_ && late_->pending) return;  // taken before its sample's extension, so not here
+    const Speculation& nx = specs_[next - round_first_];
+    if (!nx.done) return;
+    const State& x = nx.x_rand;
+    const std::uint32_t v = live_nearest(x, nx.nearest);
+    State from = tree_.pos[v];
+    if (distance2(x, first_piece) < distance2(x, from)) from = first_piece;
+    if (!(distance(from, x) > s_.ce_threshold)) return;
+    if (!late_) late_ = std::make_unique<LateCe>();
+    LateCe& L = *late_;
+    L.pending = true;
+    L.running = true;
+    L.index = next;
+    L.from = from;
+    L.to = x;
+    L.rng = nx.rng;
+    L.stop.store(false, std::memory_order_relaxed);
+    L.region.emplace();
+    arena_.execute([&] { L.tasks.run(L.region->body([this] { run_look_ahead(); })); });
+  }
+
+  /// The task: on whichever thread takes it (a worker, or the commit's thread
+  /// when it waits for it first); reads only its copies and the problem.
+  void run_look_ahead() {
+    LateCe& L = *late_;
+    L.slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
+    PhaseProfiler& prof = workers_[L.slot];
+    if (s_.trace) prof.set_tracing(trace_this_iteration(L.index));
+    if (prof.enabled()) L.mark = prof.profile;
+    kernels::Rng rng = L.rng;
+    Ctx c{prof, rng, worker_scratch_[L.slot], &L.stop};
+    L.out = ce_extend(c, L.from, L.to);
+    if (prof.enabled()) L.spent = profile_minus(prof.profile, L.mark);
+  }
+
+  /// The look-ahead outcome for sample `index` if its live nearest vertex is at
+  /// the position it started from (the same CE_Extend), else nullptr; either way
+  /// the task has finished when this returns (waiting in the arena, this thread
+  /// helps with its evaluation blocks).
+  const CeOutcome* take_look_ahead(std::uint64_t index, std::uint32_t nearest,
+                                   const State& x_rand) {
+    if (!late_ || !late_->pending || late_->index != index) return nullptr;
+    LateCe& L = *late_;
+    const bool same = !at_cap() && carrt() && x_rand == L.to && tree_.pos[nearest] == L.from &&
+                      distance(tree_.pos[nearest], x_rand) > s_.ce_threshold;
+    if (!same) L.stop.store(true, std::memory_order_relaxed);
+    join_look_ahead(!same);
+    return same ? &L.out : nullptr;
+  }
+
+  /// Waits for the look-ahead task, if it still runs (its outcome stays pending).
+  void wait_look_ahead() {
+    if (!late_ || !late_->running) return;
+    LateCe& L = *late_;
+    arena_.execute([&] { L.tasks.wait(); });
+    L.region.reset();  // the join edge, for ThreadSanitizer
+    L.running = false;
+  }
+
+  void join_look_ahead(bool discarded) {
+    LateCe& L = *late_;
+    wait_look_ahead();
+    L.pending = false;
+    if (!discarded) {
+      ++look_ahead_used_;
+      return;
+    }
+    ++look_ahead_discarded_;
+    if (workers_[L.slot].enabled()) workers_[L.slot].profile.discard(L.spent);
+  }
+
+  /// Ends a round's commit with no look-ahead running (also when a commit throws).
+  struct LookAheadJoin {
+    Planner& p;
+    explicit LookAheadJoin(Planner& planner) : p(planner) {}
+    LookAheadJoin(const LookAheadJoin&) = delete;
+    LookAheadJoin& operator=(const LookAheadJoin&) = delete;
+    ~LookAheadJoin() {
+      if (!p.late_ || !p.late_->pending) return;
+      p.late_->stop.store(true, std::memory_order_relaxed);
+      try {
+        p.join_look_ahead(true);
+      } catch (...) {  // its exception (bad_alloc) cannot leave a destructor
+        p.late_->pending = false;
+        p.late_->running = false;
+      }
+    }
+  };
 
   State steer(const State& from, const State& x_rand, double d) const {
     State x_new = x_rand;
@@ -729,13 +875,15 @@ class Planner {
 
   /// Lines 7-13 of Algorithm 2. False when CE found no feasible path (the
   /// caller then falls back to a standard extension).
-  bool extend_long(Ctx& c, const Speculation* sp, std::uint32_t nearest, const State& x_rand) {
+  /// `ahead`: this sample's CE_Extend, already run by a look-ahead (or null).
+  bool extend_long(Ctx& c, const Speculation* sp, std::uint32_t nearest, const State& x_rand,
+                   const CeOutcome* ahead, std::uint64_t index) {
     ++stats_.ce_extensions;
     CeOutcome computed;
     std::vector<State> cut;
     const bool cached = sp && sp->has_ce;  // speculated from this same nearest vertex
-    if (!cached) computed = ce_extend(c, tree_.pos[nearest], x_rand);
-    const CeOutcome& ce = cached ? sp->ce : computed;
+    if (!cached && !ahead) computed = ce_extend(c, tree_.pos[nearest], x_rand);
+    const CeOutcome& ce = cached ? sp->ce : ahead ? *ahead : computed;
     if (!ce.ok) return false;
     if (!cached) {
       auto scope = c.prof.scope(Phase::Fragment);
@@ -744,6 +892,7 @@ class Planner {
     }
     const std::vector<State>& pieces = cached ? sp->pieces : cut;
     if (pieces.empty()) return false;
+    start_look_ahead(index + 1, pieces[0]);
     std::uint32_t prev = connect(c, sp, nearest, pieces[0], true);  // Plan_DoubleTrees
     if (prev == kNoVertex) return false;
     ++stats_.long_extensions;
@@ -1139,7 +1288,7 @@ class Planner {
     CeOutcome out;
     std::vector<Eigen::MatrixXd> chol;
     std::uint64_t stream = 0;
-    for (unsigned it = 0; it < s_.ce_iterations && !out_of_time(); ++it) {
+    for (unsigned it = 0; it < s_.ce_iterations && !ce_stopped(c); ++it) {
       {
         auto sampling = c.prof.scope(Phase::CeSample, N);
         chol = kernels::cholesky_factors(g);
@@ -1150,7 +1299,7 @@ class Planner {
         // id, sample index), so drawing runs in parallel with the ranking and
         // the samples depend neither on the thread count nor on the SIMD width.
         auto evaluation = c.prof.scope(Phase::CeEvaluate, N * (m + 1));
-        if (!evaluate_blocks(N, 2, [&](std::size_t begin, std::size_t count) {
+        if (!evaluate_blocks(c, N, 2, [&](std::size_t begin, std::size_t count) {
               for (std::size_t i = begin; i < begin + count; ++i) {
                 double* w = &buf[i * P];
                 kernels::Rng rng(stream, i);
@@ -1277,7 +1426,7 @@ class Planner {
   /// False when the deadline passed before every block ran: the caller then
   /// drops this CE iteration (its costs are incomplete) and keeps the best so far.
   template <class F>
-  bool evaluate_blocks(std::size_t n, std::size_t parts, F&& f) {
+  bool evaluate_blocks(const Ctx& c, std::size_t n, std::size_t parts, F&& f) {
     const CeBlockLayout layout(n, parts, kernels::simd::kLanes);
     const std::size_t blocks = layout.blocks;
     const auto run = [&](std::size_t b) {
@@ -1287,7 +1436,7 @@ class Planner {
     std::atomic<bool> late{false};
     if (workers_.size() == 1) {  // one thread: no task arena to enter
       for (std::size_t b = 0; b < blocks; ++b) {
-        if (out_of_time()) return false;
+        if (ce_stopped(c)) return false;
         run(b);
       }
       return true;
@@ -1298,7 +1447,7 @@ class Planner {
         const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
         block_event(slot, 'B');
         for (std::size_t b = r.begin(); b != r.end(); ++b) {
-          if (late.load(std::memory_order_relaxed) || out_of_time()) {
+          if (late.load(std::memory_order_relaxed) || ce_stopped(c)) {
             late.store(true, std::memory_order_relaxed);
             break;
           }
@@ -1371,7 +1520,7 @@ class Planner {
       const auto n_near = std::max<std::size_t>(
           2, static_cast<std::size_t>(std::lround(s_.ce_elite_near * static_cast<double>(N))));
       std::vector<Eigen::MatrixXd> chol;
-      for (unsigned it = 0; it < s_.ce_iterations && !out_of_time(); ++it) {
+      for (unsigned it = 0; it < s_.ce_iterations && !ce_stopped(c); ++it) {
         std::uint64_t stream;
         {
           auto sampling = c.prof.scope(Phase::CeSample, N);
@@ -1383,7 +1532,7 @@ class Planner {
           // Each sample from its own stream, as for waypoints.
           // One part: a partial rollout batch costs a full one, so two parts would
           // only add a block (a one-thread solve pays it).
-          const bool complete = evaluate_blocks(N, 1, [&](std::size_t begin, std::size_t count) {
+          const bool complete = evaluate_blocks(c, N, 1, [&](std::size_t begin, std::size_t count) {
             constexpr std::size_t W = kernels::simd::kLanes;
             for (std::size_t i = begin; i < begin + count; ++i) {
               double* w = &buf[i * P];
@@ -1522,6 +1671,8 @@ class Planner {
     r.stats.vertices_te = tree_.size();
     r.stats.vertices_t = vertices_t_;
     r.stats.speculations_replayed = stats_replayed_;
+    r.stats.look_ahead_used = look_ahead_used_;
+    r.stats.look_ahead_discarded = look_ahead_discarded_;
     r.stats.rewire_only_iterations = stats_rewire_only_;
     r.stats.time_s = elapsed();
     r.trace = trace_;
@@ -1600,6 +1751,11 @@ class Planner {
   std::vector<std::uint32_t> t_added_;      // vertices that joined T since then
   std::vector<std::uint8_t> cost_changed_;  // by frozen vertex: its cost changed since then
   std::vector<std::uint32_t> changed_log_;  // the vertices flagged there
+  std::uint64_t round_first_ = 0;           // the committing round's first sample
+  std::size_t round_size_ = 0;              // and its number of samples
+  std::unique_ptr<LateCe> late_;            // the look-ahead CE_Extend (threads > 1)
+  std::uint64_t look_ahead_used_ = 0, look_ahead_discarded_ = 0;
+  std::vector<Profile> owed_;  // by worker: discarded speculations' work, not yet subtracted
 };
 
 }  // namespace carrt

@@ -71,6 +71,15 @@ struct Profile {
     }
     discarded_s += o.discarded_s;
   }
+  /// Moves work that was computed and thrown away out of `phases` into `discarded_s`.
+  void discard(const Profile& spent) {
+    for (std::size_t i = 0; i < phases.size(); ++i) {
+      phases[i].time_s -= spent.phases[i].time_s;
+      phases[i].calls -= spent.phases[i].calls;
+      phases[i].items -= spent.phases[i].items;
+    }
+    discarded_s += spent.total_time_s();
+  }
 };
 
 /// A snapshot taken every `profile_every` iterations (cumulative counters).

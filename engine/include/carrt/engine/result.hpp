@@ -31,6 +31,10 @@ struct SolveStats {
   std::uint64_t speculations_replayed =
       0;  // parallel growth: samples recomputed at commit (Nearest changed)
   std::uint64_t rewire_only_iterations = 0;  // iterations after max_vertices was reached
+  // Parallel growth: look-ahead CE_Extends (run during a fragment's insertion)
+  // whose outcome the next sample used, and those it did not (another nearest vertex).
+  std::uint64_t look_ahead_used = 0;
+  std::uint64_t look_ahead_discarded = 0;
   double speculate_s = 0.0;  // parallel growth: wall time of the parallel speculation phases
   double commit_s = 0.0;  // parallel growth: wall time of the serial commits (Amdahl's serial part)
   double time_s = 0.0;    // wall-clock solve time, seconds
