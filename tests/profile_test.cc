@@ -98,6 +98,23 @@ TEST(Profile, CanBeSwitchedOffWithoutChangingTheResult) {
   ASSERT_TRUE(j.contains("profile"));
   EXPECT_EQ(j["profile"]["ce_extend"]["calls"].get<std::uint64_t>(), a.stats.ce_extensions);
   EXPECT_FALSE(result_to_json(b, "s", PlannerKind::CarrtW, off).contains("profile"));
+  EXPECT_FALSE(result_to_json(b, "s", PlannerKind::CarrtW, off).contains("profile_discarded_s"));
+}
+
+TEST(Profile, DiscardedWorkIsReportedBesideThePhases) {
+  // Two workers: replayed speculations (and discarded look-aheads) were computed
+  // and thrown away; their time leaves the phase totals for profile.discarded_s.
+  if (!kProfilingCompiledIn) GTEST_SKIP() << "built with -DCARRT_PROFILING=OFF";
+  const auto st = settings(PlannerKind::CarrtW, 800);
+  const auto r = plan(scene(), PlannerKind::CarrtW, st);
+  ASSERT_GT(r.stats.speculations_replayed, 0u);
+  EXPECT_GT(r.profile.discarded_s, 0.0);
+  const auto j = result_to_json(r, "s", PlannerKind::CarrtW, st);
+  EXPECT_EQ(j["profile_discarded_s"].get<double>(), r.profile.discarded_s);
+  EXPECT_EQ(j["profile"].size(), r.profile.phases.size());  // phases only
+  auto one = st;
+  one.threads = 1;
+  EXPECT_EQ(plan(scene(), PlannerKind::CarrtW, one).profile.discarded_s, 0.0);
 }
 
 TEST(Trace, IsValidTraceEventJsonWithNestedBeginEndPairs) {

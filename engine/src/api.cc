@@ -156,7 +156,11 @@ nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_n
                      {"long_extensions", c.long_extensions}});
     j["checkpoints"] = cps;
   }
-  if (r.profile.enabled) j["profile"] = profile_to_json(r.profile);
+  if (r.profile.enabled) {
+    j["profile"] = profile_to_json(r.profile);
+    // Beside the phases, not among them: readers iterate "profile" as phase names.
+    j["profile_discarded_s"] = r.profile.discarded_s;
+  }
   if (!r.profile_samples.empty()) {
     auto samples = nlohmann::json::array();
     for (const auto& p : r.profile_samples)
