@@ -213,6 +213,25 @@ TEST(PreparedRankMap, IsUsedOnlyForItsOwnMapAndChangesNothing) {
   }
 }
 
+TEST(FreeVolume, CountsObstaclesThatReachFarOutsideTheSpace) {
+  // Found by plan_fuzz: a box reaching x = 2.2e9 overflowed the int column
+  // number (undefined behaviour; on x86 the box then blocked nothing, so the
+  // free volume, and with it the Near radius, came out as if it were absent).
+  auto s = test::plane_scenario(ridge_map(), {-5, 0}, {5, 0}, 0.5);
+  const double area = (s.hi[0] - s.lo[0]) * (s.hi[1] - s.lo[1]);
+  auto with_box = [&](double x0, double x1) {
+    PlaneScenario t = s;
+    t.obstacles.boxes.push_back({{x0, -10.28}, {x1, -6.86}});
+    return make_integral_problem(t).free_volume();
+  };
+  const double inside = with_box(-15, 15);  // the box across the whole space
+  EXPECT_NEAR(inside, area - 30 * 3.42, 0.01 * area);
+  EXPECT_EQ(with_box(-74.5, 2205673244.0), inside);
+  EXPECT_EQ(with_box(-1e15, 1e15), inside);
+  EXPECT_EQ(with_box(2205673244.0, 1e15), area);  // wholly to the right of the space
+  EXPECT_EQ(with_box(-1e15, -2205673244.0), area);
+}
+
 class CeExtend : public ::testing::TestWithParam<PlannerKind> {};
 
 TEST_P(CeExtend, FindsAPathCheaperThanTheStraightLineOverARidge) {

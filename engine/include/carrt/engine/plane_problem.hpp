@@ -142,8 +142,13 @@ struct PlaneProblem {
     std::vector<unsigned char> blocked(n);
     long long free = 0;
     auto columns = [&](double a, double b, auto&& inside) {
-      const int j0 = std::max(0, static_cast<int>(std::floor((a - lo[0]) / wx - 0.5)) - 1);
-      const int j1 = std::min(n - 1, static_cast<int>(std::ceil((b - lo[0]) / wx - 0.5)) + 1);
+      // Clamped before the cast: an obstacle may reach far outside the space
+      // (the loader allows coordinates up to 1e15), where the column number
+      // would not fit an int.
+      const double f0 = std::floor((a - lo[0]) / wx - 0.5) - 1;
+      const double f1 = std::ceil((b - lo[0]) / wx - 0.5) + 1;
+      const int j0 = static_cast<int>(std::clamp(f0, 0.0, double(n)));
+      const int j1 = static_cast<int>(std::clamp(f1, -1.0, double(n - 1)));
       for (int j = j0; j <= j1; ++j)
         if (!blocked[j] && inside(lo[0] + (j + 0.5) * (hi[0] - lo[0]) / n)) blocked[j] = 1;
     };
