@@ -810,8 +810,9 @@ class Planner {
                                    const State& x_rand) {
     if (!late_ || !late_->pending || late_->index != index) return nullptr;
     LateCe& L = *late_;
-    const bool same = !at_cap() && carrt() && x_rand == L.to && tree_.pos[nearest] == L.from &&
-                      distance(tree_.pos[nearest], x_rand) > s_.ce_threshold;
+    // Only extend_long starts one, after checking that L.from is farther than
+    // ce_threshold from L.to: equal positions need no second check.
+    const bool same = !at_cap() && x_rand == L.to && tree_.pos[nearest] == L.from;
     if (!same) L.stop.store(true, std::memory_order_relaxed);
     join_look_ahead(!same);
     return same ? &L.out : nullptr;
