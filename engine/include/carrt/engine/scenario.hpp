@@ -42,7 +42,7 @@ struct PlaneScenario {
   std::shared_ptr<const kernels::Grid2> map;  // cost map or height map
   /// The map's CE ranking copy (kernels::make_rank_grid), made by the loader so
   /// that a solve does not rebuild it inside its budget: on a virtual machine
-  /// writing the fresh pages of a 301 x 301 map's copy took ~1 ms of every
+  /// writing the fresh pages of a 301 x 301 map's copy took ~1.6 ms of every
   /// solve (docs/performance.md). Used only while `rank_of` is `map`; otherwise
   /// each problem builds its own. prepare_rank_map() sets both.
   std::shared_ptr<const kernels::RankGrid2> rank_map;
