@@ -141,6 +141,21 @@ endif()
 add_test(NAME bench_quick
          COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/bench_quick' && '$<TARGET_FILE:carrt>' bench --quick --jobs 2 --no-progress --out '${CMAKE_CURRENT_BINARY_DIR}/bench_quick'")
 set_tests_properties(bench_quick PROPERTIES TIMEOUT 240)
+# The fuzz targets' seed corpus (tests/fuzz/corpus/, which holds the inputs of past
+# findings too) replayed through the targets without libFuzzer, so every build,
+# including the sanitizer builds, runs them: scenario_fuzz on every input, plan_fuzz
+# on the scenario inputs with every planner, thread count and polish setting.
+foreach(target scenario_fuzz plan_fuzz)
+  add_executable(${target}_replay fuzz/${target}.cc fuzz/replay_main.cc)
+  target_link_libraries(${target}_replay PRIVATE carrt::engine carrt_warnings)
+  target_compile_options(${target}_replay PRIVATE -Werror
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-error=maybe-uninitialized -Wno-error=uninitialized>)
+endforeach()
+add_test(NAME fuzz_replay_scenario
+         COMMAND scenario_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
+add_test(NAME fuzz_replay_plan
+         COMMAND sh -c "'$<TARGET_FILE:plan_fuzz_replay>' --sweep-runs '${CMAKE_CURRENT_SOURCE_DIR}'/fuzz/corpus/json-*")
+set_tests_properties(fuzz_replay_scenario fuzz_replay_plan PROPERTIES TIMEOUT 600)
 # `carrt plan` on pathological scenarios (tests/pathological_test.cc): solved results
 # are also held against tools/check_result.py when a Python interpreter was found.
 carrt_add_test(pathological_test pathological_test.cc)
