@@ -1,14 +1,20 @@
 include(GoogleTest)
 
-# One GoogleTest binary per area; strict warnings as errors for test code.
-function(carrt_add_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE carrt::engine GTest::gtest_main carrt_warnings)
+# Strict warnings as errors for test code.
+function(carrt_strict_test_code name)
+  target_link_libraries(${name} PRIVATE carrt_warnings)
   # GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics
   # headers (reached through xsimd and Eigen) in native builds: keep them as warnings.
   # (Clang has no -Wmaybe-uninitialized.)
   target_compile_options(${name} PRIVATE -Werror
     $<$<CXX_COMPILER_ID:GNU>:-Wno-error=maybe-uninitialized -Wno-error=uninitialized>)
+endfunction()
+
+# One GoogleTest binary per area.
+function(carrt_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE carrt::engine GTest::gtest_main)
+  carrt_strict_test_code(${name})
   target_compile_definitions(${name} PRIVATE
     CARRT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
     CARRT_CLI_PATH="$<TARGET_FILE:carrt>")
@@ -147,9 +153,8 @@ set_tests_properties(bench_quick PROPERTIES TIMEOUT 240)
 # on the scenario inputs with every planner, thread count and polish setting.
 foreach(target scenario_fuzz plan_fuzz)
   add_executable(${target}_replay fuzz/${target}.cc fuzz/replay_main.cc)
-  target_link_libraries(${target}_replay PRIVATE carrt::engine carrt_warnings)
-  target_compile_options(${target}_replay PRIVATE -Werror
-    $<$<CXX_COMPILER_ID:GNU>:-Wno-error=maybe-uninitialized -Wno-error=uninitialized>)
+  target_link_libraries(${target}_replay PRIVATE carrt::engine)
+  carrt_strict_test_code(${target}_replay)
 endforeach()
 add_test(NAME fuzz_replay_scenario
          COMMAND scenario_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
