@@ -4,13 +4,14 @@ scenarios and on the generated held-out set give one table per planner and
 deadline with a row per config; each config's settings reach its solves; an
 unchanged config is not rerun, a changed one is; bad input exits 2 with a
 message and no traceback. Also the held-out arm scenarios of
-tools/make_arm_heldout.py: the same files for a seed, each loaded and planned
-by the engine, the path checked by tools/check_result.py.
+tools/make_arm_heldout.py (one arm and, with --arms 2, two): the same files for a
+seed, each loaded and planned by the engine, the path checked by tools/check_result.py.
 
     param_study_test.py --carrt CARRT --source-dir SRC --work-dir DIR
 """
 import argparse
 import csv
+import json
 import os
 import shutil
 import sys
@@ -89,6 +90,20 @@ def main():
     p = run(gen + ["--out-dir", arms[0], "--count", "0"], want_rc=2)
     if "--count" not in p.stderr or "Traceback" in p.stderr:
         sys.exit("no clear message for --count 0: %r" % p.stderr)
+    # Two arms (10-D): both arms move, nothing fixed; planned and checked the same way.
+    two = run(gen + ["--out-dir", os.path.join(a.work_dir, "arms-2"), "--arms", "2"]).stdout.split()
+    for f in two:
+        with open(f) as fh:
+            sc = json.load(fh)
+        if sc["space"]["arms"] != ["right", "left"] or "fixed_arms" in sc["space"] or len(sc["start"]) != 10:
+            sys.exit("make_arm_heldout.py --arms 2 wrote no two-arm scenario: %s" % f)
+        res = f + ".result.json"
+        run([a.carrt, "plan", f, "--planner", "rrtstar", "--iterations", "800", "--time", "100",
+             "--threads", "1", "--quiet", "--out", res])
+        run([sys.executable, checker, f, res])
+    p = run(gen + ["--out-dir", arms[0], "--arms", "3"], want_rc=2)
+    if "--arms" not in p.stderr or "Traceback" in p.stderr:
+        sys.exit("no clear message for --arms 3: %r" % p.stderr)
 
     bad = os.path.join(a.work_dir, "bad")
     one = ["--out", bad, "--scenarios", shipped[0], "--planners", "carrt-w", "--seeds", "1",

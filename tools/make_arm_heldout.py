@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""Write held-out one-arm (5-D) Nao scenarios for parameter studies of the arm
-problems, like the generated P1/P2 set of tools/param_study.py: a table at a
-random height and depth, a random block on it, a fixed left arm, and the moving
-right arm's start and goal drawn until both are collision-free and the straight
-joint-space line between them is not (so every scenario needs planning).
+"""Write held-out Nao arm scenarios for parameter studies of the arm problems,
+like the generated P1/P2 set of tools/param_study.py: a table at a random height
+and depth, a random block on it, and start and goal drawn until both are
+collision-free and the straight joint-space line between them is not (so every
+scenario needs planning). One arm (5-D, the default): the right arm moves, the
+left is fixed at a random pose. Two arms (10-D, --arms 2): both move (state: 5
+right then 5 left joint angles, as in the shipped two-arm scenarios).
 
-    python3 tools/make_arm_heldout.py --out-dir DIR [--count 8] [--seed 1]
+    python3 tools/make_arm_heldout.py --out-dir DIR [--count 8] [--seed 1] [--arms 1|2]
 
 Deterministic for a seed. The collision model is tools/nao_arm.py's, the
 independent one tools/check_result.py uses; the engine loads the files and
@@ -33,19 +35,19 @@ def draw_q(rng, side, margin=0.1):
     return q
 
 
-def free(side, q, boxes, fixed=()):
-    return nao_arm.configuration_collision([side], q, boxes, list(fixed)) is None
+def free(sides, q, boxes, fixed=()):
+    return nao_arm.configuration_collision(sides, q, boxes, list(fixed)) is None
 
 
-def line_blocked(a, b, boxes, fixed):
+def line_blocked(sides, a, b, boxes, fixed):
     for k in range(1, LINE_CHECKS):
         t = k / LINE_CHECKS
-        if not free("right", [x + t * (y - x) for x, y in zip(a, b)], boxes, fixed):
+        if not free(sides, [x + t * (y - x) for x, y in zip(a, b)], boxes, fixed):
             return True
     return False
 
 
-def make(rng, name):
+def make(rng, name, arms=1):
     for _ in range(10000):
         z = rng.uniform(-0.08, 0.04)
         x0 = rng.uniform(0.11, 0.17)
@@ -56,22 +58,32 @@ def make(rng, name):
         block = {"type": "box", "min": [round(bx, 3), round(by, 3), round(z, 3)],
                  "max": [round(bx + sx, 3), round(by + sy, 3), round(z + sz, 3)]}
         boxes = [(tuple(o["min"]), tuple(o["max"])) for o in (table, block)]
-        left = draw_q(rng, "left")
-        fixed = [("left", left)]
-        if not free("left", left, boxes):
+        if arms == 1:
+            sides = ["right"]
+            left = draw_q(rng, "left")
+            fixed = [("left", left)]
+            if not free(["left"], left, boxes):
+                continue
+            start, goal = draw_q(rng, "right"), draw_q(rng, "right")
+            space = {"type": "nao_arms", "arms": sides, "fixed_arms": [{"arm": "left", "q": left}]}
+            what, radius = "one-arm scenario (tools/make_arm_heldout.py): a table, a block, the left arm fixed", 0.1
+        else:
+            sides, fixed = ["right", "left"], []
+            start = draw_q(rng, "right") + draw_q(rng, "left")
+            goal = draw_q(rng, "right") + draw_q(rng, "left")
+            space = {"type": "nao_arms", "arms": sides}
+            # The shipped two-arm scenarios' goal radius (a 10-D ball of 0.1 is far smaller).
+            what, radius = "two-arm scenario (tools/make_arm_heldout.py): a table, a block, both arms move", 0.15
+        if not (free(sides, start, boxes, fixed) and free(sides, goal, boxes, fixed)):
             continue
-        start, goal = draw_q(rng, "right"), draw_q(rng, "right")
-        if not (free("right", start, boxes, fixed) and free("right", goal, boxes, fixed)):
-            continue
-        if not line_blocked(start, goal, boxes, fixed):
+        if not line_blocked(sides, start, goal, boxes, fixed):
             continue
         return {
             "name": name,
-            "description": "held-out one-arm scenario (tools/make_arm_heldout.py): a table, a block, "
-                           "the left arm fixed; the straight joint-space line is blocked",
-            "space": {"type": "nao_arms", "arms": ["right"], "fixed_arms": [{"arm": "left", "q": left}]},
+            "description": "held-out " + what + "; the straight joint-space line is blocked",
+            "space": space,
             "start": start,
-            "goal": {"center": goal, "radius": 0.1},
+            "goal": {"center": goal, "radius": radius},
             "obstacles": [table, block],
             "cost": {"type": "arm_energy", "model": "abs", "epsilon": 0.01},
         }
@@ -83,6 +95,7 @@ def main():
     ap.add_argument("--out-dir", required=True)
     ap.add_argument("--count", type=int, default=8)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--arms", type=int, choices=(1, 2), default=1)
     a = ap.parse_args()
     if a.count < 1:
         ap.error("--count must be >= 1")
@@ -92,7 +105,7 @@ def main():
         name = f"a{i}"
         path = os.path.join(a.out_dir, name + ".json")
         with open(path, "w") as f:
-            json.dump(make(rng, name), f, indent=1)
+            json.dump(make(rng, name, a.arms), f, indent=1)
             f.write("\n")
         print(path)
 
