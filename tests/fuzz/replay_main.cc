@@ -20,7 +20,10 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <vector>
+
+#include "fuzz_files.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
@@ -88,5 +91,8 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("replay: %zu inputs, %zu runs, no finding\n", files.size(), runs);
+  // libFuzzer leaves the targets' scratch directory behind; a test run should not.
+  std::error_code ignored;
+  std::filesystem::remove_all(carrt::fuzz::work_dir(), ignored);
   return 0;
 }
