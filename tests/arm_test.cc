@@ -512,7 +512,7 @@ TEST(ArmProblemTest, CarrtMIsRejectedAndRrtStarSolvesReproducibly) {
   EXPECT_FALSE(check_path(s, wrong).valid);
 }
 
-TEST(ArmProblemTest, RewireFactorZeroIsTheSpreadOneForOneArmAndOmplsForTwo) {
+TEST(ArmProblemTest, RewireFactorZeroIsTheSpreadOneForOneAndTwoArms) {
   // One arm (5-D): 1.5, as in the plane (1.5^5 = 7.6x OMPL's Near candidates).
   const ArmScenario s = arm_scenario_from_json(toy_json());
   PlannerSettings settings = toy_settings();
@@ -526,16 +526,24 @@ TEST(ArmProblemTest, RewireFactorZeroIsTheSpreadOneForOneArmAndOmplsForTwo) {
   EXPECT_EQ(own.path, same.path);
   EXPECT_EQ(own.cost, same.cost);
   EXPECT_NE(own.path, other.path);
-  // Two arms (10-D): OMPL's 1.1; 1.5 would be 58x the candidates.
+  // Two arms (10-D): 1.5 too (58x the candidates, lower medians at 3-10 s on
+  // held-out two-arm scenarios, docs/results.md).
   const auto two = load_any_scenario(std::string(CARRT_SCENARIO_DIR) + "/p3-toy-2arm.json");
   settings = toy_settings();
-  const PlanResult own2 = plan(two, PlannerKind::CarrtW, settings);
+  const PlanResult own2 = plan(two, PlannerKind::RrtStar, settings);
+  settings.rewire_factor = kRewireFactorSpread;
+  const PlanResult same2 = plan(two, PlannerKind::RrtStar, settings);
   settings.rewire_factor = kRewireFactorOther;
-  const PlanResult same2 = plan(two, PlannerKind::CarrtW, settings);
-  EXPECT_EQ(own2.settings.rewire_factor, kRewireFactorOther);
+  const PlanResult other2 = plan(two, PlannerKind::RrtStar, settings);
+  ASSERT_TRUE(own2.solved);
+  EXPECT_EQ(own2.settings.rewire_factor, kRewireFactorSpread);
   EXPECT_EQ(own2.path, same2.path);
   EXPECT_EQ(own2.cost, same2.cost);
   EXPECT_EQ(own2.stats.vertices_te, same2.stats.vertices_te);
+  EXPECT_NE(own2.path, other2.path);
+  settings = toy_settings();
+  settings.max_iterations = 1;
+  EXPECT_EQ(plan(two, PlannerKind::CarrtW, settings).settings.rewire_factor, kRewireFactorSpread);
 }
 
 class ArmCli : public test::TempDirTest {};

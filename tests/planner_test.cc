@@ -393,7 +393,8 @@ TEST(Settings, RewireFactorZeroMeansThePlannersDefaultForTheSpace) {
   for (const auto kind : {PlannerKind::RrtStar, PlannerKind::CarrtW, PlannerKind::CarrtM}) {
     EXPECT_EQ(rewire_factor_for(st, kind, 2), kRewireFactorSpread);
     EXPECT_EQ(rewire_factor_for(st, kind, 5), kRewireFactorSpread);
-    EXPECT_EQ(rewire_factor_for(st, kind, 10), kRewireFactorOther);
+    EXPECT_EQ(rewire_factor_for(st, kind, 10), kRewireFactorSpread);
+    EXPECT_EQ(rewire_factor_for(st, kind, 11), kRewireFactorOther);  // not measured there
   }
   for (const auto kind : {PlannerKind::Rrt, PlannerKind::Scerrt, PlannerKind::Tcerrt}) {
     EXPECT_EQ(rewire_factor_for(st, kind, 2), kRewireFactorOther);

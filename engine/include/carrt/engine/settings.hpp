@@ -133,19 +133,19 @@ inline constexpr unsigned kCeIterationsMotion = 3;
 /// spread over the space) in state spaces of up to kRewireFactorSpreadMaxDim
 /// dimensions when PlannerSettings::rewire_factor is 0. A Near set holds about
 /// rewire_factor^d log n vertices, so 1.5 costs 2.25x the candidates per
-/// iteration in the plane and 7.6x in one arm's 5-D joint space; it lowered these
-/// planners' median costs at 1 s on every held-out and shared costmap and
-/// terrain, and on most at 0.2-0.5 s; on one arm at 3 s on all 11 shipped and
-/// held-out scenarios, at 1 s on 9-10 (docs/results.md, "The rewiring radius").
+/// iteration in the plane, 7.6x in one arm's 5-D joint space and 58x in two
+/// arms' 10-D one; it lowered these planners' median costs at 1 s on every
+/// held-out and shared costmap and terrain, and on most at 0.2-0.5 s; on one arm
+/// at 3 s on all 11 shipped and held-out scenarios, at 1 s on 9-10; on two arms
+/// at 3 and 10 s on all 8 held-out scenarios (rrtstar's first solutions 2-4x
+/// later, 0.01-0.11 s) (docs/results.md, "The rewiring radius", "Two arms").
 inline constexpr double kRewireFactorSpread = 1.5;
 /// The largest state-space dimension kRewireFactorSpread is the default in: the
-/// plane and one arm. Two arms (10-D, 58x the candidates) keep kRewireFactorOther.
-inline constexpr std::size_t kRewireFactorSpreadMaxDim = 5;
+/// plane, one arm and two arms, the spaces it was measured in.
+inline constexpr std::size_t kRewireFactorSpreadMaxDim = 10;
 /// rewire_factor otherwise when it is 0: OMPL's default. SCERRT* and TCERRT* already
 /// concentrate their samples (and so their Near sets) around the best paths, and 1.5
-/// made their medians higher on 13 of the 15 shared scenarios at 1 s; in the two
-/// arms' 10-D joint space 1.5 means 58x the candidates, and it delayed first
-/// solutions.
+/// made their medians higher on 13 of the 15 shared scenarios at 1 s.
 inline constexpr double kRewireFactorOther = 1.1;
 
 /// The rewire_factor `kind` runs with in a `dimension`-D state space: `settings`'
