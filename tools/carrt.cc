@@ -391,7 +391,7 @@ int main(int argc, char** argv) {
   plan->add_option("--range", po.settings.range, "Steering range rho")->capture_default_str();
   plan->add_option("--rewire-factor", po.settings.rewire_factor,
                    "gamma / gamma* of Theorem 3 (0: 1.5 for rrtstar, carrt-w, carrt-m in 2-D and "
-                   "one arm; else 1.1)")
+                   "on the arms; else 1.1)")
       ->capture_default_str();
   plan->add_option("--max-near-radius", po.settings.max_near_radius,
                    "Cap on Near's radius, metres (0: none)")
