@@ -137,8 +137,8 @@ inline constexpr unsigned kCeIterationsMotion = 3;
 /// arms' 10-D one; it lowered these planners' median costs at 1 s on every
 /// held-out and shared costmap and terrain, and on most at 0.2-0.5 s; on one arm
 /// at 3 s on all 11 shipped and held-out scenarios, at 1 s on 9-10; on two arms
-/// at 3 and 10 s on all 8 held-out scenarios (rrtstar's first solutions 2-4x
-/// later, 0.01-0.11 s) (docs/results.md, "The rewiring radius", "Two arms").
+/// at 3 and 10 s on all 11 (8 held-out, 3 shipped), with rrtstar's first
+/// solutions 2-5x later (docs/results.md, "The rewiring radius", "Two arms").
 inline constexpr double kRewireFactorSpread = 1.5;
 /// The largest state-space dimension kRewireFactorSpread is the default in: the
 /// plane, one arm and two arms, the spaces it was measured in.
