@@ -82,11 +82,15 @@ def main():
             if f.read() != g.read():
                 sys.exit("make_arm_heldout.py wrote different scenarios for the same seed: %s, %s" % (x, y))
     checker = os.path.join(a.source_dir, "tools", "check_result.py")
-    for f in files[0]:
+
+    def plan_and_check(f, iterations):
         res = f + ".result.json"
-        run([a.carrt, "plan", f, "--planner", "rrtstar", "--iterations", "1500", "--time", "100",
+        run([a.carrt, "plan", f, "--planner", "rrtstar", "--iterations", str(iterations), "--time", "100",
              "--threads", "1", "--quiet", "--out", res])
         run([sys.executable, checker, f, res])
+
+    for f in files[0]:
+        plan_and_check(f, 1500)
     p = run(gen + ["--out-dir", arms[0], "--count", "0"], want_rc=2)
     if "--count" not in p.stderr or "Traceback" in p.stderr:
         sys.exit("no clear message for --count 0: %r" % p.stderr)
@@ -97,10 +101,7 @@ def main():
             sc = json.load(fh)
         if sc["space"]["arms"] != ["right", "left"] or "fixed_arms" in sc["space"] or len(sc["start"]) != 10:
             sys.exit("make_arm_heldout.py --arms 2 wrote no two-arm scenario: %s" % f)
-        res = f + ".result.json"
-        run([a.carrt, "plan", f, "--planner", "rrtstar", "--iterations", "800", "--time", "100",
-             "--threads", "1", "--quiet", "--out", res])
-        run([sys.executable, checker, f, res])
+        plan_and_check(f, 800)
     p = run(gen + ["--out-dir", arms[0], "--arms", "3"], want_rc=2)
     if "--arms" not in p.stderr or "Traceback" in p.stderr:
         sys.exit("no clear message for --arms 3: %r" % p.stderr)
