@@ -3,6 +3,7 @@
 // cancel. Small, iteration-bounded solves, so the suite also runs under
 // ThreadSanitizer (every suite name starts with "Parallel").
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -159,6 +160,39 @@ TEST(ParallelDeterminism, SameSeedSamePathForAnyThreadCountAndRoundSize) {
   }
 }
 
+// The planner's helpers come from the task runtime's one pool of workers. Called
+// on a worker, a solve gets none when that worker is the pool's only one (the
+// default on a 2-core machine), grows on one thread and says so; with room for
+// one more it gets it. The result never depends on it.
+TEST(ParallelThreadsUsed, ASolveOnTheRuntimesOnlyWorkerGrowsAloneAndSaysSo) {
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  const auto base = plan(s, PlannerKind::CarrtW, iterations(600, 1, 6));
+  ASSERT_TRUE(base.solved);
+  EXPECT_EQ(base.stats.threads_used, 1u);
+  for (const std::size_t parallelism : {2u, 3u}) {
+    const tbb::global_control room(tbb::global_control::max_allowed_parallelism, parallelism);
+    const auto here =
+        plan(s, PlannerKind::CarrtW, iterations(600, 2, 6));  // this thread + a worker
+    EXPECT_EQ(here.stats.threads_used, 2u) << "max_allowed_parallelism " << parallelism;
+    EXPECT_EQ(here.path, base.path);
+    PlanResult there;
+    std::atomic<bool> done{false};
+    tbb::task_arena solving(1, 0);  // a worker runs the enqueued plan (execute() would
+                                    // run it on this thread, which then is no worker)
+    tsan::ForkJoin handoff;
+    solving.enqueue(handoff.body([&] {
+      there = plan(s, PlannerKind::CarrtW, iterations(600, 2, 6));
+      done.store(true, std::memory_order_release);
+    }));
+    while (!done.load(std::memory_order_acquire))  // asleep: both cores for the workers
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    EXPECT_EQ(there.stats.threads_used, parallelism == 2 ? 1u : 2u)
+        << "max_allowed_parallelism " << parallelism;
+    EXPECT_EQ(there.path, base.path);
+    EXPECT_EQ(there.cost, base.cost);
+  }
+}
+
 // Started worker threads (the CLI's carrt::WorkerThreads) change when the
 // runtime starts, never a result; one thread or several, before or during plans.
 TEST(ParallelDeterminism, StartedWorkerThreadsChangeNoResult) {
@@ -182,6 +216,9 @@ TEST(ParallelReader, EverySnapshotIsAValidPathWithItsExactCost) {
   EXPECT_FALSE(solver.best().has_value());
   std::atomic<bool> done{false};
   PlanResult result;
+  // Room for two workers: one runs solve(), one joins the planner's own arena
+  // (docs/parallel.md, "Calling solve() from a oneTBB worker").
+  const tbb::global_control room(tbb::global_control::max_allowed_parallelism, 3);
   tbb::task_arena solving(1, 0);  // one worker thread, no slot for this thread
   std::atomic<bool> go{false};    // orders the set-up before the solve for ThreadSanitizer too
   // The enqueue's hand-over happens inside the uninstrumented libtbb: without this
@@ -339,6 +376,7 @@ TEST(ParallelDeadline, CancelEndsASolveWithItsBestPath) {
   Solver solver(s, PlannerKind::CarrtW, settings);
   std::atomic<bool> done{false};
   PlanResult result;
+  const tbb::global_control room(tbb::global_control::max_allowed_parallelism, 3);  // as above
   tbb::task_arena solving(1, 0);
   std::atomic<bool> go{false};  // orders the set-up before the solve for ThreadSanitizer too
   // The enqueue's hand-over happens inside the uninstrumented libtbb: without this

@@ -189,6 +189,7 @@ nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_n
   if (r.stats.commit_s > 0) {
     j["stats"]["speculate_s"] = r.stats.speculate_s;
     j["stats"]["commit_s"] = r.stats.commit_s;
+    j["stats"]["threads_used"] = r.stats.threads_used;
   }
   if (r.stats.rewire_only_iterations > 0)
     j["stats"]["rewire_only_iterations"] = r.stats.rewire_only_iterations;

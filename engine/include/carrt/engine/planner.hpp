@@ -170,6 +170,7 @@ class Planner {
     // happens here, so a Solver pays it at construction rather than in solve().
     if (workers > 1) arena_.initialize();
     workers_ = std::vector<PhaseProfiler>(workers);
+    slot_ran_ = std::make_unique<std::atomic<bool>[]>(workers);
     worker_scratch_ = std::vector<Scratch>(parallel_ ? workers : 0);
     round_ = s_.round_samples > 0 ? s_.round_samples : 16 * workers;
     round_now_ = s_.round_samples > 0 ? s_.round_samples : workers;
@@ -501,6 +502,7 @@ class Planner {
     sp.done = false;
     if (out_of_time()) return;
     sp.slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
+    note_slot(sp.slot);
     PhaseProfiler& prof = workers_[sp.slot];
     if (s_.trace) prof.set_tracing(trace_this_iteration(index));
     kernels::Rng rng(s_.seed, index);
@@ -793,6 +795,7 @@ class Planner {
   void run_look_ahead() {
     LateCe& L = *late_;
     L.slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
+    note_slot(L.slot);
     PhaseProfiler& prof = workers_[L.slot];
     if (s_.trace) prof.set_tracing(trace_this_iteration(L.index));
     if (prof.enabled()) L.mark = prof.profile;
@@ -1446,6 +1449,7 @@ class Planner {
       tsan::ForkJoin region;  // TBB's fork/join, told to ThreadSanitizer (no-op otherwise)
       const auto part = region.body([&](const auto& r) {
         const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
+        note_slot(slot);
         block_event(slot, 'B');
         for (std::size_t b = r.begin(); b != r.end(); ++b) {
           if (late.load(std::memory_order_relaxed) || ce_stopped(c)) {
@@ -1462,6 +1466,12 @@ class Planner {
       });
     }
     return !late.load();
+  }
+  /// Marks an arena slot as having run planner work (stats.threads_used). Read
+  /// before written, so the flag's line stays shared once it is set.
+  void note_slot(std::size_t slot) {
+    if (slot < workers_.size() && !slot_ran_[slot].load(std::memory_order_relaxed))
+      slot_ran_[slot].store(true, std::memory_order_relaxed);
   }
   void block_event(std::size_t slot, char kind) {
     if (!parallel_) {
@@ -1675,6 +1685,11 @@ class Planner {
     r.stats.look_ahead_used = look_ahead_used_;
     r.stats.look_ahead_discarded = look_ahead_discarded_;
     r.stats.rewire_only_iterations = stats_rewire_only_;
+    if (parallel_) {
+      r.stats.threads_used = 0;
+      for (std::size_t i = 0; i < workers_.size(); ++i)
+        r.stats.threads_used += slot_ran_[i].load(std::memory_order_relaxed) ? 1 : 0;
+    }
     r.stats.time_s = elapsed();
     r.trace = trace_;
     r.checkpoints = checkpoints_;
@@ -1738,6 +1753,9 @@ class Planner {
   std::vector<Scratch> worker_scratch_;  // parallel growth: one per arena slot
   PhaseProfiler prof_;  // the solving thread: commits, or everything when sequential
   std::vector<PhaseProfiler> workers_;  // parallel growth: one per arena slot
+  // By arena slot: whether it ran any planner work (stats.threads_used). Each flag
+  // is set by the slot's own thread; read after the solve's regions have joined.
+  std::unique_ptr<std::atomic<bool>[]> slot_ran_;
   std::vector<ProfileSample> samples_;
   std::unique_ptr<CeSampler<D>> ce_;  // SCERRT* / TCERRT* only
   bool ce_stale_ = false;             // the best goal path changed since the last fit

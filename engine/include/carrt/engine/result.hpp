@@ -35,6 +35,11 @@ struct SolveStats {
   // whose outcome the next sample used, and those it did not (another nearest vertex).
   std::uint64_t look_ahead_used = 0;
   std::uint64_t look_ahead_discarded = 0;
+  // Threads that grew the trees (1 for a sequential solve). Parallel growth: the
+  // planner's task-arena slots that ran any of its work, fewer than `threads`
+  // when the task runtime had no worker to spare (docs/parallel.md, "Calling
+  // solve() from a oneTBB worker").
+  std::uint64_t threads_used = 1;
   double speculate_s = 0.0;  // parallel growth: wall time of the parallel speculation phases
   double commit_s = 0.0;  // parallel growth: wall time of the serial commits (Amdahl's serial part)
   double time_s = 0.0;    // wall-clock solve time, seconds
