@@ -67,3 +67,14 @@ if(NOT run_output MATCHES "energy [0-9.]+ J \\(check [0-9.]+, valid\\), [0-9]+ j
   message(FATAL_ERROR "unexpected output of arm_planner:\n${run_output}")
 endif()
 message(STATUS "arm_planner:\n${run_output}")
+# Budgets far above the first solution's time: the exit code checks the
+# invariants (valid, exact, non-increasing costs, the last snapshot), not timings.
+run("running the replanning example" "${build}/replanning_loop" 3 100 2)
+if(NOT run_output MATCHES "cycle 3: solve [0-9.]+ ms [^\n]* cost [0-9.]+ \\(check [0-9.]+, valid\\)")
+  message(FATAL_ERROR "unexpected output of replanning_loop:\n${run_output}")
+endif()
+message(STATUS "replanning_loop:\n${run_output}")
+execute_process(COMMAND "${build}/replanning_loop" 0 RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "usage: replanning_loop")
+  message(FATAL_ERROR "replanning_loop 0 should fail with its usage and exit code 2, got ${rc}: ${err}")
+endif()

@@ -68,7 +68,11 @@ nlohmann::json tree_to_json(const TreeDump& t);
 ///
 /// Same planner, settings and results as plan(). Threading: solve() on one
 /// thread at a time; best() and cancel() from any threads, concurrently with
-/// solve() and with each other; the Solver must outlive those calls.
+/// solve() and with each other; the Solver must outlive those calls. Called on
+/// a oneTBB worker, solve() takes its threads - 1 helpers from the same worker
+/// pool: give it room (tbb::global_control max_allowed_parallelism), or the
+/// trees grow on fewer threads (stats.threads_used; docs/parallel.md,
+/// examples/replanning_loop.cc).
 class Solver {
  public:
   /// Validates settings and scenario (InputError) and prepares the planner
