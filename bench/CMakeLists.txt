@@ -14,6 +14,21 @@ carrt_add_benchmark(kdtree_bench kdtree_bench.cc)
 carrt_add_benchmark(collision_bench collision_bench.cc)
 carrt_add_benchmark(arm_bench arm_bench.cc)
 carrt_add_benchmark(deadline_bench deadline_bench.cc)
+carrt_add_benchmark(machine_bench machine_bench.cc)
+# tools/speedup.py with the round trip next to its rows (one seed, short budgets:
+# the format, not the figures).
+if(CARRT_BUILD_TESTS)
+  find_package(Python3 COMPONENTS Interpreter)
+endif()
+if(CARRT_BUILD_TESTS AND Python3_Interpreter_FOUND)
+  add_test(NAME speedup_py
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/speedup.py --carrt $<TARGET_FILE:carrt>
+                   --scenarios ${PROJECT_SOURCE_DIR}/scenarios/shared/p1-s2.json
+                   --ref ${PROJECT_SOURCE_DIR}/scenarios/shared/README.md --seeds 1 --budget 0.05
+                   --threads 1 2 --round-trip $<TARGET_FILE:machine_bench>)
+  set_tests_properties(speedup_py PROPERTIES
+                       PASS_REGULAR_EXPRESSION "\\| p1-s2 \\| 6\\.6502 \\|[^\n]* [0-9]+ ns \\|.*round trip at the end: [0-9]+ ns")
+endif()
 # The full sweep (about 1 000 solves per thread count) takes about a minute; the smoke run takes 24.
 if(CARRT_BUILD_TESTS)
   set_tests_properties(deadline_bench_smoke PROPERTIES ENVIRONMENT CARRT_DEADLINE_SOLVES=24)

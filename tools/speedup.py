@@ -21,6 +21,12 @@ the fastest core, which is printed as the ceiling to read the ratio against.
 Unpinned, a one-thread solve runs wherever the scheduler puts it, so a slow
 core inflates the ratio; --pin-one runs the one-thread solves on the core the
 first check found fastest, the case the ceiling assumes.
+
+--round-trip BIN runs BIN (build/bench/machine_bench) before each scenario's
+solves and after the last, and prints the cross-core round trip of one cache
+line next to each row: the core checks share nothing between the cores, the
+two-thread solves do, and on a virtual machine that latency moves with where
+the host puts the vCPUs (docs/performance.md).
 """
 import argparse
 import json
@@ -112,6 +118,17 @@ def print_core_check(label, times):
           flush=True)
 
 
+def round_trip_ns(binary):
+    """Median cross-core round trip of one cache line, ns (machine_bench's BM_CrossCoreRoundTrip)."""
+    out = subprocess.run([binary, "--benchmark_filter=BM_CrossCoreRoundTrip", "--benchmark_min_time=0.05",
+                          "--benchmark_repetitions=3", "--benchmark_format=json"],
+                         check=True, capture_output=True, text=True).stdout
+    runs = [b for b in json.loads(out)["benchmarks"] if b.get("run_type") == "iteration"]
+    if not runs or any(b.get("error_occurred") for b in runs):
+        raise SystemExit(f"speedup.py: {binary} measured no round trip")
+    return statistics.median(b["round_trip_ns"] for b in runs)
+
+
 def median(xs):
     xs = sorted(xs)
     return statistics.median(xs) if all(math.isfinite(x) for x in xs[: len(xs) // 2 + 1]) else math.inf
@@ -130,6 +147,8 @@ def main():
     ap.add_argument("--core-check", type=int, default=0, metavar="N",
                     help="time a fixed one-thread solve N times on each core alone and on all at once, before and after (0: off)")
     ap.add_argument("--core-check-iterations", type=int, default=2000, help="iterations of the core check's solve")
+    ap.add_argument("--round-trip", metavar="BIN",
+                    help="machine_bench binary: the cross-core round trip before each scenario and at the end")
     ap.add_argument("--pin-one", action="store_true",
                     help="run the one-thread solves pinned to the core the first core check found fastest alone "
                          "(needs --core-check), so the ratio is against one thread at its best")
@@ -147,6 +166,8 @@ def main():
     ref_dir = os.path.realpath(os.path.dirname(a.ref)) if a.ref else None
     head = "| scenario | c_ref | " + " | ".join(f"t to {a.gap:.0%}, {t} thr" for t in a.threads)
     head += " | ratio | " + " | ".join(f"it/s, {t} thr" for t in a.threads) + " | it/s ratio |"
+    if a.round_trip:
+        head += " round trip |"
     print(head)
     print("|" + "---|" * (head.count("|") - 1))
     ratios, it_ratios = [], []
@@ -155,6 +176,7 @@ def main():
         if os.path.realpath(os.path.dirname(scen)) != ref_dir:
             name = os.path.relpath(scen)
         target = (1 + a.gap) * ref
+        trip = round_trip_ns(a.round_trip) if a.round_trip else None
         reach = {t: [] for t in a.threads}
         rates = {t: [] for t in a.threads}
         # Thread counts alternate seed by seed, so a slow spell of a shared
@@ -176,10 +198,12 @@ def main():
         cells = [f"{t_med[t] * 1e3:.1f} ms" if math.isfinite(t_med[t]) else "not reached" for t in a.threads]
         rate_cells = [f"{it_med[t] / 1e3:.1f}k" for t in a.threads]
         print(f"| {name} | {ref:.4f} | " + " | ".join(cells) + f" | {ratio:.2f}x | " + " | ".join(rate_cells) +
-              f" | {it_ratio:.2f}x |", flush=True)
+              f" | {it_ratio:.2f}x |" + (f" {trip:.0f} ns |" if trip is not None else ""), flush=True)
     if ratios:
         print(f"\nmedian time ratio over scenarios: {statistics.median(ratios):.2f}x; "
               f"median iterations/s ratio: {statistics.median(it_ratios):.2f}x")
+    if a.round_trip:
+        print(f"cross-core round trip at the end: {round_trip_ns(a.round_trip):.0f} ns")
     if a.core_check > 0:
         print_core_check("after", core_times(a.carrt, a.scenarios[0], a.planner, a.core_check_iterations, a.core_check))
     return 0
