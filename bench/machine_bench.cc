@@ -13,6 +13,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace {
@@ -57,55 +58,59 @@ void BM_CrossCoreRoundTrip(benchmark::State& state) {
     state.SkipWithError("needs two CPUs in the affinity mask");
     return;
   }
-  alignas(64) std::atomic<std::uint64_t> ball{0};
-  alignas(64) std::atomic<bool> partner_done{false};
+  // Shared with the partner's task by ownership: if the partner never starts
+  // (below) this function returns without it, and a late start must not find
+  // the state gone.
+  struct Court {
+    alignas(64) std::atomic<std::uint64_t> ball{0};
+    alignas(64) std::atomic<bool> partner_done{false};
+  };
+  const auto court = std::make_shared<Court>();
   tbb::task_arena partner(1, 0);  // a oneTBB worker, not this thread
-  partner.enqueue([&, cpu = cpus[1]] {
+  partner.enqueue([court, cpu = cpus[1]] {
     {
       const PinnedTo pin(cpu);
       std::uint64_t seen = 0;
       for (;;) {
-        const std::uint64_t v = ball.load(std::memory_order_acquire);
+        const std::uint64_t v = court->ball.load(std::memory_order_acquire);
         if (v == kStop) break;
         if (v != seen && (v & 1) != 0) {
           seen = v + 1;
-          ball.store(seen, std::memory_order_release);
+          court->ball.store(seen, std::memory_order_release);
         }
       }
     }
-    partner_done.store(true, std::memory_order_release);
+    court->partner_done.store(true, std::memory_order_release);
   });
   const PinnedTo pin(cpus[0]);
   std::uint64_t next = 1;
-  auto serve = [&] {
-    ball.store(next, std::memory_order_release);
-    while (ball.load(std::memory_order_acquire) != next + 1) {
-    }
+  // One round trip; `patient`: give up after 5 s (only the first, which waits
+  // for the partner to start, checks the clock).
+  auto serve = [&](bool patient) {
+    court->ball.store(next, std::memory_order_release);
+    const auto t0 = patient ? std::chrono::steady_clock::now()
+                            : std::chrono::steady_clock::time_point{};  // no clock in a timed trip
+    while (court->ball.load(std::memory_order_acquire) != next + 1)
+      if (patient && std::chrono::steady_clock::now() - t0 > std::chrono::seconds(5)) return false;
     next += 2;
+    return true;
   };
-  {  // the partner is running (or the runtime had no worker for it: give up)
-    ball.store(next, std::memory_order_release);
-    const auto t0 = std::chrono::steady_clock::now();
-    while (ball.load(std::memory_order_acquire) != next + 1) {
-      if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(5)) {
-        ball.store(kStop, std::memory_order_release);
-        state.SkipWithError("the partner thread did not start");
-        return;  // it may still start: it reads kStop and ends; the arena waits for it
-      }
-    }
-    next += 2;
+  if (!serve(true)) {
+    court->ball.store(kStop, std::memory_order_release);
+    state.SkipWithError("the partner thread did not start");
+    return;
   }
   constexpr int kTrips = 1000;
   double ns = 0;
   std::int64_t trips = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < kTrips; ++i) serve();
+    for (int i = 0; i < kTrips; ++i) serve(false);
     ns += std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
     trips += kTrips;
   }
-  ball.store(kStop, std::memory_order_release);
-  while (!partner_done.load(std::memory_order_acquire)) {
+  court->ball.store(kStop, std::memory_order_release);
+  while (!court->partner_done.load(std::memory_order_acquire)) {
   }
   state.SetItemsProcessed(trips);
   state.counters["round_trip_ns"] = ns / static_cast<double>(trips);
