@@ -20,7 +20,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
-#include <string>
 #include <thread>
 
 #include "ridge_scenario.hpp"
