@@ -160,37 +160,70 @@ TEST(ParallelDeterminism, SameSeedSamePathForAnyThreadCountAndRoundSize) {
   }
 }
 
+namespace {
+// A two-thread plan run by a oneTBB worker (execute() would run it on this
+// thread, which then is no worker), this thread asleep meanwhile so that both
+// cores are the workers'.
+PlanResult plan_on_a_worker(const PlaneScenario& s, const PlannerSettings& settings) {
+  PlanResult there;
+  std::atomic<bool> done{false};
+  tbb::task_arena solving(1, 0);
+  tsan::ForkJoin handoff;
+  solving.enqueue(handoff.body([&] {
+    there = plan(s, PlannerKind::CarrtW, settings);
+    done.store(true, std::memory_order_release);
+  }));
+  while (!done.load(std::memory_order_acquire))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  return there;
+}
+}  // namespace
+
 // The planner's helpers come from the task runtime's one pool of workers. Called
 // on a worker, a solve gets none when that worker is the pool's only one (the
-// default on a 2-core machine), grows on one thread and says so; with room for
-// one more it gets it. The result never depends on it.
+// default on a 2-core machine), grows on one thread and says so. The result
+// does not depend on it.
 TEST(ParallelThreadsUsed, ASolveOnTheRuntimesOnlyWorkerGrowsAloneAndSaysSo) {
   const auto s = bumpy_with_obstacles(CostType::Integral);
   const auto base = plan(s, PlannerKind::CarrtW, iterations(600, 1, 6));
   ASSERT_TRUE(base.solved);
   EXPECT_EQ(base.stats.threads_used, 1u);
-  for (const std::size_t parallelism : {2u, 3u}) {
-    const tbb::global_control room(tbb::global_control::max_allowed_parallelism, parallelism);
-    const auto here =
-        plan(s, PlannerKind::CarrtW, iterations(600, 2, 6));  // this thread + a worker
-    EXPECT_EQ(here.stats.threads_used, 2u) << "max_allowed_parallelism " << parallelism;
-    EXPECT_EQ(here.path, base.path);
-    PlanResult there;
-    std::atomic<bool> done{false};
-    tbb::task_arena solving(1, 0);  // a worker runs the enqueued plan (execute() would
-                                    // run it on this thread, which then is no worker)
-    tsan::ForkJoin handoff;
-    solving.enqueue(handoff.body([&] {
-      there = plan(s, PlannerKind::CarrtW, iterations(600, 2, 6));
-      done.store(true, std::memory_order_release);
-    }));
-    while (!done.load(std::memory_order_acquire))  // asleep: both cores for the workers
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    EXPECT_EQ(there.stats.threads_used, parallelism == 2 ? 1u : 2u)
-        << "max_allowed_parallelism " << parallelism;
-    EXPECT_EQ(there.path, base.path);
-    EXPECT_EQ(there.cost, base.cost);
-  }
+  const tbb::global_control room(tbb::global_control::max_allowed_parallelism, 2);
+  const auto there = plan_on_a_worker(s, iterations(600, 2, 6));
+  EXPECT_EQ(there.stats.threads_used, 1u);
+  EXPECT_EQ(there.path, base.path);
+  EXPECT_EQ(there.cost, base.cost);
+}
+
+// With room for one more worker, on this thread or on a worker, a helper may
+// join and is then counted. Whether it joins before the solve ends is the
+// runtime's and the host's scheduling: with one CPU-bound process beside it on
+// this 2-core machine, 20 of 20 such solves ran alone (docs/parallel.md), and a
+// CI run under `ctest -j2` once saw one. So every solve must report 1 or 2 with
+// the one-thread path, and the count of 2 is checked when a helper came in one
+// of a bounded number of tries; when none did, the test says so and skips.
+TEST(ParallelThreadsUsed, AHelperThatJoinsIsCounted) {
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  const auto base = plan(s, PlannerKind::CarrtW, iterations(600, 1, 6));
+  ASSERT_TRUE(base.solved);
+  constexpr int tries = 8;
+  const auto helped = [&](const PlanResult& r, const char* where) {
+    EXPECT_EQ(r.path, base.path) << where;
+    EXPECT_EQ(r.cost, base.cost) << where;
+    EXPECT_GE(r.stats.threads_used, 1u) << where;
+    EXPECT_LE(r.stats.threads_used, 2u) << where;
+    return r.stats.threads_used == 2;
+  };
+  const tbb::global_control room(tbb::global_control::max_allowed_parallelism, 3);
+  bool here = false;
+  bool there = false;
+  for (int i = 0; i < tries && !here; ++i)
+    here = helped(plan(s, PlannerKind::CarrtW, iterations(600, 2, 6)), "on this thread");
+  for (int i = 0; i < tries && !there; ++i)
+    there = helped(plan_on_a_worker(s, iterations(600, 2, 6)), "on a worker");
+  if (!here || !there)
+    GTEST_SKIP() << "no helper joined in " << tries << " solves "
+                 << (here ? "on a worker" : "on this thread") << " (a busy host)";
 }
 
 // Started worker threads (the CLI's carrt::WorkerThreads) change when the
