@@ -171,6 +171,9 @@ def main():
     print(head)
     print("|" + "---|" * (head.count("|") - 1))
     ratios, it_ratios = [], []
+    # Solves that ran on fewer threads than asked (stats.threads_used): a helper
+    # that never joined, which a busy host causes (docs/parallel.md).
+    short = {t: 0 for t in a.threads}
     for scen in a.scenarios:
         name, ref = c_ref(a.carrt, scen, table, ref_dir)
         if os.path.realpath(os.path.dirname(scen)) != ref_dir:
@@ -187,6 +190,7 @@ def main():
                 hit = [e["t"] for e in r["trace"] if e["cost"] <= target]
                 reach[t].append(hit[0] if hit else math.inf)
                 rates[t].append(r["stats"]["iterations"] / r["stats"]["time_s"])
+                short[t] += r["stats"].get("threads_used", 1) < t
         t_med = {t: median(reach[t]) for t in a.threads}
         it_med = {t: statistics.median(rates[t]) for t in a.threads}
         t1, tn = t_med[a.threads[0]], t_med[a.threads[-1]]
@@ -202,6 +206,10 @@ def main():
     if ratios:
         print(f"\nmedian time ratio over scenarios: {statistics.median(ratios):.2f}x; "
               f"median iterations/s ratio: {statistics.median(it_ratios):.2f}x")
+    for t in a.threads:
+        if short[t]:
+            print(f"{short[t]} of {a.seeds * len(a.scenarios)} solves with {t} threads ran on fewer "
+                  "(stats.threads_used): the host was busy, and their ratios understate the speed-up")
     if a.round_trip:
         print(f"cross-core round trip at the end: {round_trip_ns(a.round_trip):.0f} ns")
     if a.core_check > 0:
