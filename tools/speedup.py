@@ -116,6 +116,11 @@ def print_core_check(label, times):
     cells = ", ".join(f"core {c} {alone[c] * 1e3:.1f} ms alone / {together[c] * 1e3:.1f} ms all busy" for c in alone)
     print(f"core check ({label}): {cells}; ceiling over one thread on the fastest core = {ceiling:.2f}x",
           flush=True)
+    # 95 % of the ideal: below it a core was slow or shared (a 1.74x ceiling on
+    # two cores came with a 1.37x sitting against 1.50x on the next; docs/performance.md).
+    if ceiling < 0.95 * len(alone):
+        print(f"core check ({label}): the cores are not {len(alone)} equal free ones; "
+              "this sitting does not measure the code", flush=True)
 
 
 def round_trip_ns(binary):
