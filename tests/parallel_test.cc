@@ -197,11 +197,12 @@ TEST(ParallelThreadsUsed, ASolveOnTheRuntimesOnlyWorkerGrowsAloneAndSaysSo) {
 
 // With room for one more worker, on this thread or on a worker, a helper may
 // join and is then counted. Whether it joins before the solve ends is the
-// runtime's and the host's scheduling: with one CPU-bound process beside it on
-// this 2-core machine, 20 of 20 such solves ran alone (docs/parallel.md), and a
-// CI run under `ctest -j2` once saw one. So every solve must report 1 or 2 with
-// the one-thread path, and the count of 2 is checked when a helper came in one
-// of a bounded number of tries; when none did, the test says so and skips.
+// runtime's and the host's scheduling: with one CPU-bound process beside them
+// on this 2-core machine, 20 of 20 two-thread CLI solves ran alone
+// (docs/parallel.md), and a CI run under `ctest -j2` once saw such a solve on a
+// worker do so. So every solve must report 1 or 2 with the one-thread path, and
+// the count of 2 is checked when a helper came in one of a bounded number of
+// tries; when none did, the test says so and skips.
 TEST(ParallelThreadsUsed, AHelperThatJoinsIsCounted) {
   const auto s = bumpy_with_obstacles(CostType::Integral);
   const auto base = plan(s, PlannerKind::CarrtW, iterations(600, 1, 6));
@@ -222,8 +223,9 @@ TEST(ParallelThreadsUsed, AHelperThatJoinsIsCounted) {
   for (int i = 0; i < tries && !there; ++i)
     there = helped(plan_on_a_worker(s, iterations(600, 2, 6)), "on a worker");
   if (!here || !there)
-    GTEST_SKIP() << "no helper joined in " << tries << " solves "
-                 << (here ? "on a worker" : "on this thread") << " (a busy host)";
+    GTEST_SKIP() << "no helper joined in " << tries << " solves" << (here ? "" : " on this thread")
+                 << (!here && !there ? " nor" : "") << (there ? "" : " on a worker")
+                 << " (a busy host)";
 }
 
 // Started worker threads (the CLI's carrt::WorkerThreads) change when the
