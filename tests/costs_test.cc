@@ -217,6 +217,67 @@ TEST(MechanicalWork, ExactOnExtremeAlternatingTerrain) {
   }
 }
 
+// MechanicalWorkObjective::edge_bound prunes Choose_Parent and rewiring, so it
+// must never exceed the exact edge: on random and extreme terrains, with the
+// parameter sets of the test above, edges along grid lines, through nodes, off
+// the map and empty. Where every slope is gentler than friction and drag repay
+// (the rate never changes sign) it is the work itself up to the secant.
+TEST(MechanicalWork, EdgeBoundIsALowerBoundAndTightOnGentleSlopes) {
+  const auto p_of = [](Grid2 g, const kernels::MechanicalWorkParams& params) {
+    auto s =
+        test::plane_scenario(std::move(g), {-1.5, -1.5}, {1.5, 1.5}, 0.5, CostType::MechanicalWork);
+    auto problem = make_work_problem(s);
+    problem.objective.params = params;
+    return problem.objective;
+  };
+  std::vector<kernels::MechanicalWorkParams> params(4);
+  params[1].mu = 0.05;
+  params[2].mass = 0.01;  // drag above m g: always climbing
+  params[2].cd = 2.5;
+  params[3].mass = 0.06;  // no friction, the rate changes sign at slope -2.08
+  params[3].cd = 2.5;
+  params[3].mu = 0.0;
+  std::vector<Grid2> maps = {random_grid(5, 31), random_grid(6, 7)};
+  maps.push_back(test::grid_from(11, 11, -3, 3, [](double x, double y) {
+    const long k = std::lround((x + 3) * 5 / 3) + std::lround((y + 3) * 5 / 3);
+    return k % 2 == 0 ? 1e15 : -1e15;
+  }));
+  maps.push_back(test::grid_from(31, 31, -3, 3, [](double x, double y) {
+    return 1e12 + 2e-4 * x - 1e-4 * y;  // a huge offset: rounding of the two lookups
+  }));
+  kernels::Rng rng(23);
+  std::vector<std::array<double, 4>> segs;
+  for (int t = 0; t < 200; ++t)
+    segs.push_back(
+        {rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(-4, 4)});
+  segs.push_back({-3, -1.2, 3, -1.2});          // along a grid line
+  segs.push_back({-3, -3, 3, 3});               // through grid nodes
+  segs.push_back({0.1, 0.2, 0.1 + 3e-3, 0.2});  // shorter than a cell
+  segs.push_back({0.1, 0.2, 0.1, 0.2});         // empty
+  segs.push_back({-9, -8, 9, 9});               // mostly off the map
+  for (const auto& g : maps) {
+    for (const auto& params_k : params) {
+      const auto o = p_of(g, params_k);
+      for (const auto& s4 : segs) {
+        const Point2 a{s4[0], s4[1]}, b{s4[2], s4[3]};
+        const double exact = o.motion_cost(a, b).value, bound = o.edge_bound(a, b).value;
+        EXPECT_LE(bound, exact) << a[0] << "," << a[1] << " -> " << b[0] << "," << b[1];
+        EXPECT_GE(bound, o.heuristic(a, b).value);
+      }
+    }
+  }
+  // Slopes of at most 0.3 mm per metre on a plane, default parameters (the rate
+  // changes sign at slope -0.0011): the bound is the work within 1e-7.
+  const auto o = p_of(
+      test::grid_from(31, 31, -3, 3, [](double x, double y) { return 0.2 + 2e-4 * x - 1e-4 * y; }),
+      kernels::MechanicalWorkParams{});
+  for (const auto& s4 : segs) {
+    const Point2 a{s4[0], s4[1]}, b{s4[2], s4[3]};
+    const double exact = o.motion_cost(a, b).value;
+    EXPECT_NEAR(o.edge_bound(a, b).value, exact, 1e-7 * exact);
+  }
+}
+
 TEST(MechanicalWork, MatchesIndependentReference) {
   auto s =
       test::plane_scenario(random_grid(17, 31), {-2, -2}, {2, 2}, 0.5, CostType::MechanicalWork);

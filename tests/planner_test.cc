@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <random>
 #include <type_traits>
@@ -210,6 +212,68 @@ TEST(PreparedRankMap, IsUsedOnlyForItsOwnMapAndChangesNothing) {
     EXPECT_EQ(ra.cost, rb.cost);
     EXPECT_EQ(ra.stats.ce_extensions, rb.stats.ce_extensions);
     EXPECT_GT(ra.stats.ce_extensions, 0u);
+  }
+}
+
+// Mechanical work with the slope bound (MechanicalWorkObjective::edge_bound) or
+// with the distance-only one (its heuristic), counting the exact edges.
+template <bool kSlopeBound>
+struct CountingWork : MechanicalWorkObjective {
+  std::shared_ptr<std::atomic<std::uint64_t>> edges =
+      std::make_shared<std::atomic<std::uint64_t>>(0);
+  Cost motion_cost(const Point2& a, const Point2& b) const {
+    edges->fetch_add(1, std::memory_order_relaxed);
+    return MechanicalWorkObjective::motion_cost(a, b);
+  }
+  void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to,
+                       double* out) const {
+    for (std::size_t i = 0; i < n; ++i) out[i] = motion_cost(*from[i], to).value;
+  }
+  Cost edge_bound(const Point2& a, const Point2& b) const {
+    if constexpr (kSlopeBound) {
+      return MechanicalWorkObjective::edge_bound(a, b);
+    } else {
+      return heuristic(a, b);
+    }
+  }
+};
+
+template <bool kSlopeBound>
+PlaneProblem<CountingWork<kSlopeBound>> counting_work_problem(const PlaneScenario& s) {
+  CountingWork<kSlopeBound> o;
+  static_cast<MechanicalWorkObjective&>(o) = make_work_problem(s).objective;
+  return make_plane_problem(s, std::move(o));
+}
+
+// The slope bound only saves exact integrations: every planner that has Near
+// sets builds the same trees and path with it as with the distance-only bound,
+// on one thread and on two, and integrates far fewer edges (4.5-15x fewer on
+// the shipped terrains at 1 500 iterations, docs/performance.md).
+TEST(EdgeBound, SavesExactEdgesAndChangesNoChoice) {
+  const auto bumpy = bumpy_with_obstacles(CostType::MechanicalWork);
+  const auto hill = load_scenario(std::string(CARRT_SCENARIO_DIR) + "/shared/p2-hill.json");
+  for (const auto* s : {&bumpy, &hill}) {
+    for (const PlannerKind kind : {PlannerKind::RrtStar, PlannerKind::CarrtW, PlannerKind::CarrtM,
+                                   PlannerKind::Scerrt, PlannerKind::Tcerrt}) {
+      SCOPED_TRACE(std::string(s->name) + " " + std::string(planner_name(kind)));
+      const auto loose = counting_work_problem<false>(*s);
+      const auto tight = counting_work_problem<true>(*s);
+      const PlanResult a = Planner(loose, kind, iterations(1500)).solve();
+      const PlanResult b = Planner(tight, kind, iterations(1500)).solve();
+      ASSERT_TRUE(a.solved);
+      EXPECT_EQ(a.path, b.path);
+      EXPECT_EQ(a.cost, b.cost);
+      EXPECT_EQ(a.stats.vertices_t, b.stats.vertices_t);
+      EXPECT_EQ(a.stats.vertices_te, b.stats.vertices_te);
+      EXPECT_LT(3 * tight.objective.edges->load(), loose.objective.edges->load());
+      if (kind == PlannerKind::CarrtW) {
+        PlannerSettings two = iterations(1500);
+        two.threads = 2;
+        const PlanResult c = Planner(tight, kind, two).solve();
+        EXPECT_EQ(a.path, c.path);
+        EXPECT_EQ(a.cost, c.cost);
+      }
+    }
   }
 }
 

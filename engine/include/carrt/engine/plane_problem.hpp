@@ -84,6 +84,27 @@ struct MechanicalWorkObjective : AdditiveCost {
   Cost heuristic(const Point2& a, const Point2& b) const {
     return {params.epsilon * kernels::planar_length(b[0] - a[0], b[1] - a[1])};
   }
+  /// A lower bound of motion_cost(a, b), and of every path from a to b, from the
+  /// heights at the two ends only. The positive part of the energy rate
+  /// integrates to at least the rate's integral, and sqrt(1 + u^2) >= 1, so the
+  /// work is at least mg (h(b) - h(a)) + (mg mu + F) L, plus epsilon L. Where no
+  /// descent is steep enough for friction and drag to cost nothing, that is the
+  /// work itself up to the slopes' secant; heuristic() (epsilon L) is about a
+  /// tenth of it with the default parameters. Choose_Parent and rewiring
+  /// integrate exactly only the edges this bound cannot rule out, and choose
+  /// what they would choose with heuristic(). The slack covers the rounding of
+  /// the two lookups and of the exact kernel's sum.
+  Cost edge_bound(const Point2& a, const Point2& b) const {
+    const double length = kernels::planar_length(b[0] - a[0], b[1] - a[1]);
+    const double drag = params.drag_force();
+    if (!(drag >= 0.0)) return heuristic(a, b);  // the bound needs F >= 0 (the loader's rule)
+    const double mg = params.mass * kernels::MechanicalWorkParams::kGravity;
+    const double ha = height->sample(a[0], a[1]), hb = height->sample(b[0], b[1]);
+    const double rise = mg * (hb - ha), flat = (mg * params.mu + drag) * length;
+    const double slack =
+        1e-12 * mg * (std::fabs(ha) + std::fabs(hb)) + 1e-9 * (std::fabs(rise) + std::fabs(flat));
+    return {params.epsilon * length + std::max(0.0, rise + flat - slack)};
+  }
   void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to,
                        double* out) const {
     for (std::size_t i = 0; i < n; ++i) out[i] = motion_cost(*from[i], to).value;

@@ -404,8 +404,14 @@ class Planner {
   double edge_cost(const State& a, const State& b) const {
     return problem_.objective.motion_cost(a, b).value;
   }
+  /// A lower bound of edge_cost(a, b): the objective's edge_bound where it has
+  /// one (tighter, from the states themselves), its heuristic otherwise.
   double heuristic(const State& a, const State& b) const {
-    return problem_.objective.heuristic(a, b).value;
+    if constexpr (requires { problem_.objective.edge_bound(a, b); }) {
+      return problem_.objective.edge_bound(a, b).value;
+    } else {
+      return problem_.objective.heuristic(a, b).value;
+    }
   }
   static double distance(const State& a, const State& b) {
     double s = 0;
