@@ -122,6 +122,57 @@ void BM_CeExtend(benchmark::State& state) {
 }
 BENCHMARK(BM_CeExtend)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
+// Mechanical work with only the distance bound (epsilon * length): what
+// Choose_Parent and rewiring had before MechanicalWorkObjective::edge_bound.
+struct DistanceBoundWork : carrt::MechanicalWorkObjective {
+  carrt::Cost edge_bound(const carrt::Point2& a, const carrt::Point2& b) const {
+    return heuristic(a, b);
+  }
+};
+
+// A P2 solve (shipped p2-s3, one thread, Args: iterations, planner) with the
+// slope bound (BM_WorkBound_Slope) and the distance bound (BM_WorkBound_Distance):
+// the same trees (EdgeBound.SavesExactEdgesAndChangesNoChoice), so the ratio of
+// the two is what the bound saves.
+template <class O>
+void run_work_bound(benchmark::State& state) {
+  static const carrt::PlaneScenario scenario =
+      carrt::load_scenario(CARRT_SCENARIO_DIR "/p2-s3.json");
+  O objective;
+  static_cast<carrt::MechanicalWorkObjective&>(objective) =
+      carrt::make_work_problem(scenario).objective;
+  const auto problem = carrt::make_plane_problem(scenario, std::move(objective));
+  carrt::PlannerSettings s;
+  s.time_limit_s = 1e6;
+  s.max_iterations = static_cast<std::uint64_t>(state.range(0));
+  s.threads = 1;
+  const auto kind = static_cast<carrt::PlannerKind>(state.range(1));
+  std::uint64_t iterations = 0;
+  for (auto _ : state) {
+    carrt::Planner planner(problem, kind, s);
+    const carrt::PlanResult r = planner.solve();
+    benchmark::DoNotOptimize(r.cost);
+    iterations += r.stats.iterations;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(iterations));
+  state.counters["iterations/s"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
+}
+void BM_WorkBound_Slope(benchmark::State& state) {
+  run_work_bound<carrt::MechanicalWorkObjective>(state);
+}
+void BM_WorkBound_Distance(benchmark::State& state) { run_work_bound<DistanceBoundWork>(state); }
+constexpr auto kRrtStar = static_cast<std::int64_t>(carrt::PlannerKind::RrtStar);
+constexpr auto kCarrtW = static_cast<std::int64_t>(carrt::PlannerKind::CarrtW);
+BENCHMARK(BM_WorkBound_Slope)
+    ->Args({5000, kRrtStar})
+    ->Args({5000, kCarrtW})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WorkBound_Distance)
+    ->Args({5000, kRrtStar})
+    ->Args({5000, kCarrtW})
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();
