@@ -157,6 +157,86 @@ TEST(ChooseParent, FirstFreeByTotalMatchesTheStableSortWalk) {
   EXPECT_GT(sorted_walks, 100u) << sorted_walks;  // four picks collided and the sort ran
 }
 
+// Choose_Parent under a lower bound (direction-dependent costs) picks minima
+// one at a time before it sorts: it must visit, integrate, check and return
+// what a walk of the stable sort by bound does (the code before the picks),
+// with ties in bounds and in exact costs, infinite bounds, known-free and
+// known-colliding candidates, every number of picks, and a given order.
+TEST(ChooseParent, CheapestByBoundMatchesTheStableSortWalk) {
+  struct C {
+    double total;
+    signed char valid;
+  };
+  std::mt19937_64 rng(20261224);
+  std::size_t sorted_walks = 0, lazy_walks = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const std::size_t n = rng() % 50;
+    const int levels = 1 + static_cast<int>(rng() % 8);  // few levels: many ties
+    const double p_free = static_cast<double>(rng() % 11) / 10.0;
+    std::vector<C> cand(n);
+    std::vector<double> exact_of(n);
+    std::vector<bool> free_if_checked(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      cand[i].total = static_cast<double>(rng() % levels) +
+                      (rng() % 8 == 0 ? std::numeric_limits<double>::infinity() : 0.0);
+      exact_of[i] = cand[i].total + static_cast<double>(rng() % 3);  // >= the bound
+      const auto state = rng() % 6;
+      cand[i].valid = state == 0 ? 0 : state == 1 ? 1 : -1;
+      free_if_checked[i] = static_cast<double>(rng() % 1000) < 1000.0 * p_free;
+    }
+    // The reference: the walk of the stable sort, as choose_parent_bounded was.
+    std::vector<C> ref = cand;
+    std::vector<std::size_t> ref_order(n), ref_exact, ref_checks;
+    std::iota(ref_order.begin(), ref_order.end(), std::size_t{0});
+    std::stable_sort(ref_order.begin(), ref_order.end(),
+                     [&](std::size_t a, std::size_t b) { return ref[a].total < ref[b].total; });
+    std::size_t expected = n;
+    double best_total = std::numeric_limits<double>::infinity();
+    for (const std::size_t i : ref_order) {
+      if (!(ref[i].total < best_total)) break;
+      ref_exact.push_back(i);
+      if (!(exact_of[i] < best_total)) continue;
+      if (ref[i].valid < 0) {
+        ref_checks.push_back(i);
+        ref[i].valid = free_if_checked[i] ? 1 : 0;
+      }
+      if (ref[i].valid) {
+        expected = i;
+        best_total = exact_of[i];
+      }
+    }
+    if (expected < n) ref[expected].total = best_total;
+    for (const int picks : {0, 1, 2, 8, 64, -1}) {  // -1: the sorted order given
+      std::vector<C> got = cand;
+      std::vector<std::size_t> order, exacts, checks;
+      if (picks < 0) order = ref_order;
+      const std::size_t chosen = cheapest_by_bound(
+          got, order, picks < 0, std::max(picks, 0),
+          [&](std::size_t i) {
+            exacts.push_back(i);
+            return exact_of[i];
+          },
+          [&](std::size_t i) {
+            checks.push_back(i);
+            return static_cast<bool>(free_if_checked[i]);
+          });
+      ASSERT_EQ(chosen, expected) << "trial " << trial << " picks " << picks;
+      ASSERT_EQ(exacts, ref_exact) << "trial " << trial << " picks " << picks;
+      ASSERT_EQ(checks, ref_checks) << "trial " << trial << " picks " << picks;
+      for (std::size_t i = 0; i < n; ++i) {
+        ASSERT_EQ(got[i].valid, ref[i].valid) << "trial " << trial;
+        ASSERT_EQ(got[i].total, ref[i].total) << "trial " << trial;
+      }
+      if (picks >= 0) {
+        ASSERT_TRUE(order.empty() || order == ref_order) << "trial " << trial;
+        if (picks == 2) ++(order.empty() ? lazy_walks : sorted_walks);
+      }
+    }
+  }
+  EXPECT_GT(sorted_walks, 100u) << sorted_walks;  // two visits did not end the walk
+  EXPECT_GT(lazy_walks, 100u) << lazy_walks;
+}
+
 TEST(TreeInvariants, CarrtKeepsExtraBranchesInTe) {
   const auto s = bumpy_with_obstacles(CostType::Integral);
   const auto problem = make_integral_problem(s);

@@ -2,6 +2,7 @@
 // Choose_Parent's search: the first collision-free candidate in order of cost.
 #include <algorithm>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace carrt {
@@ -43,6 +44,67 @@ std::size_t first_free_by_total(std::vector<C>& cand, std::vector<std::size_t>& 
     if (cand[i].valid) return i;
   }
   return n;
+}
+
+/// Choose_Parent under a lower bound (direction-dependent costs): cand[i].total
+/// is a lower bound of the cost through candidate i, and exact(i) its exact
+/// cost. The candidates are visited in (total, position) order until the next
+/// bound cannot beat the best collision-free exact cost found; a visit calls
+/// exact(i) and, when that beats the best, check(i) unless cand[i].valid is
+/// known (the answer is stored). Returns the index of the cheapest free
+/// candidate, its total set to its exact cost, or cand.size() if none is.
+/// With `order_ready`, `order` already holds the sorted order. Otherwise a
+/// tight bound ends the walk after a few visits, so minima are picked one at a
+/// time (O(n) each) and the candidates are sorted into `order` only after
+/// `picks` visits; the visits are those of a walk of the sorted order either
+/// way. `order` holds the whole sorted order on return only if it was sorted
+/// (its size is then cand.size()); otherwise it is empty.
+template <class C, class Exact, class Check>
+std::size_t cheapest_by_bound(std::vector<C>& cand, std::vector<std::size_t>& order,
+                              bool order_ready, int picks, Exact&& exact, Check&& check) {
+  const std::size_t n = cand.size();
+  std::size_t best = n;
+  double best_total = std::numeric_limits<double>::infinity();
+  // False once the walk is over: no later candidate's bound beats best_total.
+  const auto visit = [&](std::size_t i) {
+    C& cd = cand[i];
+    if (!(cd.total < best_total)) return false;
+    const double total = exact(i);
+    if (!(total < best_total)) return true;
+    if (cd.valid < 0) cd.valid = check(i) ? 1 : 0;
+    if (cd.valid) {
+      best = i;
+      best_total = total;
+    }
+    return true;
+  };
+  const auto finish = [&] {
+    if (best < n) cand[best].total = best_total;
+    return best;
+  };
+  if (order_ready) {
+    for (const std::size_t i : order)
+      if (!visit(i)) break;
+    return finish();
+  }
+  order.clear();
+  // The next candidate in (total, position) order after the one visited last.
+  std::size_t last = n;
+  for (int pick = 0; pick < picks; ++pick) {
+    std::size_t next = n;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (last < n &&
+          !(cand[i].total > cand[last].total || (cand[i].total == cand[last].total && i > last)))
+        continue;
+      if (next == n || cand[i].total < cand[next].total) next = i;
+    }
+    if (next == n || !visit(next)) return finish();
+    last = next;
+  }
+  sort_by_total(cand, order);  // its first `picks` entries are the candidates visited
+  for (std::size_t k = static_cast<std::size_t>(picks); k < n; ++k)
+    if (!visit(order[k])) break;
+  return finish();
 }
 
 }  // namespace carrt

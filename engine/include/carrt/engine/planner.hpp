@@ -1034,8 +1034,9 @@ class Planner {
       if (!fresh.empty()) return;
     }
     // Same candidates (or a subset) at the same costs: the speculation's order,
-    // restricted to the kept ones, is the sorted order.
-    if (!kReuseOrder || !same_costs) return;
+    // restricted to the kept ones, is the sorted order (when the speculation's
+    // Choose_Parent sorted them all; cheapest_by_bound seldom needs to).
+    if (!kReuseOrder || !same_costs || memo->order.size() != memo->cand.size()) return;
     c.s.order.clear();
     for (const auto i : memo->order)
       if (kept[i] != kNoIndex) c.s.order.push_back(kept[i]);
@@ -1096,38 +1097,26 @@ class Planner {
   std::size_t choose_parent_bounded(Ctx& c, const State& x_new) {
     auto& cand = c.s.cand;
     for (auto& cd : cand) cd.total = cd.cost + heuristic(*cd.p, x_new);
-    sort_candidates(c.s);
-    std::size_t best = cand.size();
-    double best_total = kInf;
-    for (const std::size_t i : c.s.order) {
-      Candidate& cd = cand[i];
-      if (!(cd.total < best_total)) break;
-      if (std::isnan(cd.edge)) {
-        auto edge_scope = c.prof.scope(Phase::EdgeCost, 1);
-        cd.edge = edge_cost(*cd.p, x_new);
-      }
-      const double total = cd.cost + cd.edge;
-      if (!(total < best_total)) continue;
-      if (cd.valid < 0) cd.valid = collision_free(c, *cd.p, x_new) ? 1 : 0;
-      if (cd.valid) {
-        best = i;
-        best_total = total;
-      }
-    }
-    if (best < cand.size()) cand[best].total = best_total;
-    return best;
+    // gather_candidates may have derived the sorted order from the speculation's.
+    const bool order_ready = c.s.order_ready;
+    c.s.order_ready = false;
+    return cheapest_by_bound(
+        cand, c.s.order, order_ready, kBoundedPicks,
+        [&](std::size_t i) {
+          Candidate& cd = cand[i];
+          if (std::isnan(cd.edge)) {
+            auto edge_scope = c.prof.scope(Phase::EdgeCost, 1);
+            cd.edge = edge_cost(*cd.p, x_new);
+          }
+          return cd.cost + cd.edge;
+        },
+        [&](std::size_t i) { return collision_free(c, *cand[i].p, x_new); });
   }
-
-  /// Candidate order by total, ties by position (what a stable sort gives),
-  /// without the stable sort's heap buffer. Skipped when gather_candidates
-  /// already derived the order from the speculation's.
-  static void sort_candidates(Scratch& s) {
-    if (s.order_ready) {
-      s.order_ready = false;
-      return;
-    }
-    sort_by_total(s.cand, s.order);
-  }
+  /// Visits before choose_parent_bounded sorts its candidates. With the slope
+  /// bound a P2 walk ends after about two visits (1 s carrt-w solve of shared
+  /// p2-hill: 134k exact edges in 57.6k iterations, rewiring's included), and
+  /// sorting every candidate took 22 % of an rrtstar solve there (perf).
+  static constexpr int kBoundedPicks = 8;
 
   /// Lines 10-23 of Algorithm 3 (into_t) or 5-10 of Algorithm 4.
   void rewire(Ctx& c, std::uint32_t v, std::size_t chosen, bool into_t) {
