@@ -328,7 +328,11 @@ PlaneProblem<CountingWork<kSlopeBound>> counting_work_problem(const PlaneScenari
 // The slope bound only saves exact integrations: every planner that has Near
 // sets builds the same trees and path with it as with the distance-only bound,
 // on one thread and on two, and integrates far fewer edges (4.5-15x fewer on
-// the shipped terrains at 1 500 iterations, docs/performance.md).
+// the shipped terrains at 1 500 iterations, docs/performance.md). Not on every
+// terrain and seed: where two candidates tie to the last bit on a descent, the
+// distance bound, which the native build adds to Cost(u) in one fused
+// multiply-add, can exceed the exact total by one ulp and stop the walk before
+// the candidate that is one ulp cheaper (4 of 60 solves checked, ibid.).
 TEST(EdgeBound, SavesExactEdgesAndChangesNoChoice) {
   const auto bumpy = bumpy_with_obstacles(CostType::MechanicalWork);
   const auto hill = load_scenario(std::string(CARRT_SCENARIO_DIR) + "/shared/p2-hill.json");
