@@ -131,9 +131,10 @@ struct DistanceBoundWork : carrt::MechanicalWorkObjective {
 };
 
 // A P2 solve (shipped p2-s3, one thread, Args: iterations, planner) with the
-// slope bound (BM_WorkBound_Slope) and the distance bound (BM_WorkBound_Distance):
-// the same trees (EdgeBound.SavesExactEdgesAndChangesNoChoice), so the ratio of
-// the two is what the bound saves.
+// slope bound (BM_WorkBound_Slope) and the distance bound (BM_WorkBound_Distance).
+// Both build the same trees here (seed 1: `carrt plan --dump-tree` of both
+// planners against the binary before the bound), so the ratio of the two is what
+// the bound saves.
 template <class O>
 void run_work_bound(benchmark::State& state) {
   static const carrt::PlaneScenario scenario =

@@ -91,9 +91,9 @@ struct MechanicalWorkObjective : AdditiveCost {
   /// descent is steep enough for friction and drag to cost nothing, that is the
   /// work itself up to the slopes' secant; heuristic() (epsilon L) is about a
   /// tenth of it with the default parameters. Choose_Parent and rewiring
-  /// integrate exactly only the edges this bound cannot rule out, and choose
-  /// what they would choose with heuristic(). The slack covers the rounding of
-  /// the two lookups and of the exact kernel's sum.
+  /// integrate exactly only the edges this bound cannot rule out, and still
+  /// choose the cheapest candidate. The slack covers the rounding of the two
+  /// lookups and of the exact kernel's sum.
   Cost edge_bound(const Point2& a, const Point2& b) const {
     const double length = kernels::planar_length(b[0] - a[0], b[1] - a[1]);
     const double drag = params.drag_force();
