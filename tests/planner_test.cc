@@ -318,11 +318,15 @@ struct CountingWork : MechanicalWorkObjective {
   }
 };
 
-template <bool kSlopeBound>
-PlaneProblem<CountingWork<kSlopeBound>> counting_work_problem(const PlaneScenario& s) {
-  CountingWork<kSlopeBound> o;
+template <class O>
+PlaneProblem<O> counting_problem(const PlaneScenario& s) {
+  O o;
   static_cast<MechanicalWorkObjective&>(o) = make_work_problem(s).objective;
   return make_plane_problem(s, std::move(o));
+}
+template <bool kSlopeBound>
+PlaneProblem<CountingWork<kSlopeBound>> counting_work_problem(const PlaneScenario& s) {
+  return counting_problem<CountingWork<kSlopeBound>>(s);
 }
 
 // The slope bound only saves exact integrations: every planner that has Near
@@ -356,6 +360,56 @@ TEST(EdgeBound, SavesExactEdgesAndChangesNoChoice) {
         const PlanResult c = Planner(tight, kind, two).solve();
         EXPECT_EQ(a.path, c.path);
         EXPECT_EQ(a.cost, c.cost);
+      }
+    }
+  }
+}
+
+// CountingWork<true> hides the keyed edge_bound, so the planner bounds from the
+// two states and looks up both heights every time; this one keeps it, so the
+// planner reads each height once per pass (bound_key). The bits are the same,
+// so are the trees; a key passed for the wrong end or a stale cached key would
+// change them.
+struct KeyedWork : CountingWork<true> {
+  using MechanicalWorkObjective::edge_bound;
+  std::shared_ptr<std::atomic<std::uint64_t>> lookups =
+      std::make_shared<std::atomic<std::uint64_t>>(0);
+  double bound_key(const Point2& p) const {
+    lookups->fetch_add(1, std::memory_order_relaxed);
+    return MechanicalWorkObjective::bound_key(p);
+  }
+};
+struct TwoLookupWork : CountingWork<true> {
+  std::shared_ptr<std::atomic<std::uint64_t>> lookups =
+      std::make_shared<std::atomic<std::uint64_t>>(0);
+  Cost edge_bound(const Point2& a, const Point2& b) const {
+    lookups->fetch_add(2, std::memory_order_relaxed);
+    return MechanicalWorkObjective::edge_bound(a, b);
+  }
+};
+
+TEST(EdgeBound, HeightsReadOncePerPassChangeNothing) {
+  const auto bumpy = bumpy_with_obstacles(CostType::MechanicalWork);
+  const auto hill = load_scenario(std::string(CARRT_SCENARIO_DIR) + "/shared/p2-hill.json");
+  for (const auto* s : {&bumpy, &hill}) {
+    for (const PlannerKind kind : {PlannerKind::RrtStar, PlannerKind::CarrtW, PlannerKind::CarrtM,
+                                   PlannerKind::Scerrt, PlannerKind::Tcerrt}) {
+      for (const unsigned threads : {1U, 2U}) {
+        SCOPED_TRACE(std::string(s->name) + " " + std::string(planner_name(kind)) + " threads " +
+                     std::to_string(threads));
+        PlannerSettings st = iterations(1500);
+        st.threads = threads;
+        const auto two = counting_problem<TwoLookupWork>(*s);
+        const auto keyed = counting_problem<KeyedWork>(*s);
+        const PlanResult a = Planner(two, kind, st).solve();
+        const PlanResult b = Planner(keyed, kind, st).solve();
+        ASSERT_TRUE(a.solved);
+        EXPECT_EQ(a.path, b.path);
+        EXPECT_EQ(a.cost, b.cost);
+        EXPECT_EQ(a.stats.vertices_t, b.stats.vertices_t);
+        EXPECT_EQ(a.stats.vertices_te, b.stats.vertices_te);
+        EXPECT_EQ(two.objective.edges->load(), keyed.objective.edges->load());
+        EXPECT_LT(3 * keyed.objective.lookups->load(), two.objective.lookups->load());
       }
     }
   }

@@ -95,11 +95,19 @@ struct MechanicalWorkObjective : AdditiveCost {
   /// choose the cheapest candidate. The slack covers the rounding of the two
   /// lookups and of the exact kernel's sum.
   Cost edge_bound(const Point2& a, const Point2& b) const {
+    return edge_bound(a, bound_key(a), b, bound_key(b));
+  }
+  /// What edge_bound reads at a state: its height. A planner that bounds many
+  /// edges from one state reads it once and passes it to the form below, which
+  /// returns the same bits (Grid2::sample is out of line, so no multiply-add
+  /// fuses across the lookup either way).
+  double bound_key(const Point2& p) const { return height->sample(p[0], p[1]); }
+  /// edge_bound(a, b) with ha = bound_key(a), hb = bound_key(b).
+  Cost edge_bound(const Point2& a, double ha, const Point2& b, double hb) const {
     const double length = kernels::planar_length(b[0] - a[0], b[1] - a[1]);
     const double drag = params.drag_force();
     if (!(drag >= 0.0)) return heuristic(a, b);  // the bound needs F >= 0 (the loader's rule)
     const double mg = params.mass * kernels::MechanicalWorkParams::kGravity;
-    const double ha = height->sample(a[0], a[1]), hb = height->sample(b[0], b[1]);
     const double rise = mg * (hb - ha), flat = (mg * params.mu + drag) * length;
     const double slack =
         1e-12 * mg * (std::fabs(ha) + std::fabs(hb)) + 1e-9 * (std::fabs(rise) + std::fabs(flat));

@@ -254,6 +254,7 @@ class Planner {
     double rev;         // J(Line(x_new, v)) for direction-dependent costs, kUnknown until computed
     signed char valid;  // -1 unknown, 0 colliding, 1 free
     double d2 = 0;      // squared distance to x_new (kept from a speculation's Near query)
+    double key = kUnknown;  // the objective's bound_key of the position, where it has one
   };
 
   /// Buffers of one Choose_Parent / rewiring pass (one per speculation slot and one for the
@@ -412,6 +413,34 @@ class Planner {
     } else {
       return problem_.objective.heuristic(a, b).value;
     }
+  }
+  /// Objectives whose edge_bound reads something at each end (a height) say
+  /// what with bound_key, so a pass bounding every candidate edge from or to
+  /// x_new reads x_new's once and each candidate's once, not per bound.
+  static constexpr bool kKeyedBound =
+      requires(const typename Problem::Objective& o, const State& s) {
+    o.bound_key(s);
+    o.edge_bound(s, 0.0, s, 0.0);
+  };
+  double bound_key(const State& s) const {
+    if constexpr (kKeyedBound) {
+      return problem_.objective.bound_key(s);
+    } else {
+      return 0.0;
+    }
+  }
+  /// heuristic(a, b), with ka, kb the bound keys of a and b (the same bits).
+  double heuristic(const State& a, double ka, const State& b, double kb) const {
+    if constexpr (kKeyedBound) {
+      return problem_.objective.edge_bound(a, ka, b, kb).value;
+    } else {
+      return heuristic(a, b);
+    }
+  }
+  /// A candidate's bound key, read on first use.
+  double key_of(Candidate& cd) const {
+    if (std::isnan(cd.key)) cd.key = bound_key(*cd.p);
+    return cd.key;
   }
   static double distance(const State& a, const State& b) {
     double s = 0;
@@ -660,12 +689,13 @@ class Planner {
   /// The checks (and, for direction-dependent costs, the edges) of the rewires
   /// that would happen in the frozen trees with x_new at cost c_new.
   void prepare_rewire(Ctx& c, std::size_t chosen, double c_new, const State& x_new) {
+    [[maybe_unused]] const double k_new = bound_key(x_new);
     for (std::size_t i = 0; i < c.s.cand.size(); ++i) {
       Candidate& cd = c.s.cand[i];
       if (i == chosen || cd.v == kNoVertex) continue;
       double e = cd.edge;
       if constexpr (!Problem::Objective::kSymmetric) {
-        if (!(c_new + heuristic(x_new, *cd.p) < cd.cost)) continue;
+        if (!(c_new + heuristic(x_new, k_new, *cd.p, key_of(cd)) < cd.cost)) continue;
         auto scope = c.prof.scope(Phase::EdgeCost, 1);
         cd.rev = edge_cost(x_new, *cd.p);
         e = cd.rev;
@@ -1096,7 +1126,8 @@ class Planner {
   /// the best free candidate found, so the result equals the exhaustive minimum.
   std::size_t choose_parent_bounded(Ctx& c, const State& x_new) {
     auto& cand = c.s.cand;
-    for (auto& cd : cand) cd.total = cd.cost + heuristic(*cd.p, x_new);
+    const double k_new = bound_key(x_new);
+    for (auto& cd : cand) cd.total = cd.cost + heuristic(*cd.p, key_of(cd), x_new, k_new);
     // gather_candidates may have derived the sorted order from the speculation's.
     const bool order_ready = c.s.order_ready;
     c.s.order_ready = false;
@@ -1122,6 +1153,7 @@ class Planner {
   void rewire(Ctx& c, std::uint32_t v, std::size_t chosen, bool into_t) {
     const State x_new = tree_.pos[v];
     const double c_v = tree_.cost[v];  // rewiring below v does not change it
+    [[maybe_unused]] const double k_v = bound_key(x_new);
     for (std::size_t i = 0; i < c.s.cand.size(); ++i) {
       if (i == chosen) continue;
       Candidate& cd = c.s.cand[i];
@@ -1130,7 +1162,7 @@ class Planner {
       if constexpr (!Problem::Objective::kSymmetric) {
         // The heuristic is a lower bound of the edge cost: most near vertices are
         // not dearer than x_new by even that much, and need no exact integration.
-        if (!(c_v + heuristic(x_new, tree_.pos[cd.v]) < c_u)) continue;
+        if (!(c_v + heuristic(x_new, k_v, tree_.pos[cd.v], key_of(cd)) < c_u)) continue;
         if (std::isnan(cd.rev)) {
           auto scope = c.prof.scope(Phase::EdgeCost, 1);
           cd.rev = edge_cost(x_new, tree_.pos[cd.v]);
