@@ -245,6 +245,8 @@ std::size_t run_step_limit(int argc, char** argv) {
 // (insertion sort up to detail::kInsertionSortMax points). Three runs on
 // 2026-12-17, std::sort / emit_sorted: 10 points 35-54 / 34-35 ns, 43 points
 // 747-815 / 424-468 ns (1.6-1.9x), 64 points 1 718-1 722 / 1 204-1 506 ns (1.1-1.4x).
+// With the limit at 160 (2026-12-24, one run): 83 points 2 346 / 1 555 ns (1.51x),
+// 160 points 5 459 / 4 442 ns (1.23x); 256 points are beyond it, so level.
 std::vector<std::vector<carrt::spatial::detail::Match>> near_sets(std::size_t n) {
   carrt::kernels::Rng rng(11);
   std::vector<std::vector<carrt::spatial::detail::Match>> sets(256);
@@ -276,12 +278,12 @@ void BM_NearOrder_StdSort(benchmark::State& state) {
     for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
   });
 }
-BENCHMARK(BM_NearOrder_StdSort)->Arg(10)->Arg(43)->Arg(64);
+BENCHMARK(BM_NearOrder_StdSort)->Arg(10)->Arg(43)->Arg(64)->Arg(83)->Arg(160)->Arg(256);
 
 void BM_NearOrder_EmitSorted(benchmark::State& state) {
   near_order(state, [](auto& m, auto& out) { carrt::spatial::detail::emit_sorted(m, out); });
 }
-BENCHMARK(BM_NearOrder_EmitSorted)->Arg(10)->Arg(43)->Arg(64);
+BENCHMARK(BM_NearOrder_EmitSorted)->Arg(10)->Arg(43)->Arg(64)->Arg(83)->Arg(160)->Arg(256);
 
 int main(int argc, char** argv) {
   const std::size_t step_limit = run_step_limit(argc, argv);

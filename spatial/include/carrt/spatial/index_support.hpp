@@ -47,13 +47,16 @@ struct Closer {
 };
 inline constexpr Closer closer{};
 
-/// Near sets of up to this many points are sorted by insertion.
-inline constexpr std::size_t kInsertionSortMax = 64;
+/// Near sets of up to this many points are sorted by insertion. A 2-D Near set
+/// with the rewire factor 1.5 holds about 80 points after 30 000 vertices.
+inline constexpr std::size_t kInsertionSortMax = 160;
 
 /// Sorts `matches` (whose .first already holds arena ids) canonically and
 /// writes the ids to `out`. A Near set holds a few dozen points, where an
-/// insertion sort beats std::sort (BM_NearOrder_*, three runs: 1.6-1.9x at 43
-/// points, 1.1-1.4x at 64, level at 10); the comparison is the same, so is the order.
+/// insertion sort beats std::sort (BM_NearOrder_*: 1.6-1.9x at 43 points,
+/// about 1.4x at 83, 1.2x at 160, level at 10 and near 256; std::sort's
+/// mispredicted comparisons cost more than insertion's moves up to there);
+/// the comparison is the same, so is the order.
 inline void emit_sorted(std::vector<Match>& matches, std::vector<std::uint32_t>& out) {
   if (matches.size() <= kInsertionSortMax) {
     for (std::size_t i = 1; i < matches.size(); ++i) {
