@@ -437,10 +437,15 @@ class Planner {
       return heuristic(a, b);
     }
   }
-  /// A candidate's bound key, read on first use.
+  /// A candidate's bound key: its vertex's, or read on first use for a
+  /// speculative point not yet inserted.
   double key_of(Candidate& cd) const {
-    if (std::isnan(cd.key)) cd.key = bound_key(*cd.p);
-    return cd.key;
+    if constexpr (kKeyedBound) {
+      if (std::isnan(cd.key)) cd.key = cd.v != kNoVertex ? key_[cd.v] : bound_key(*cd.p);
+      return cd.key;
+    } else {
+      return 0.0;
+    }
   }
   static double distance(const State& a, const State& b) {
     double s = 0;
@@ -1246,6 +1251,7 @@ class Planner {
   std::uint32_t add_vertex(const State& x, std::uint32_t parent, double edge, bool in_t) {
     const bool merge = merges_allowed();
     const std::uint32_t v = tree_.add(x, parent, edge, in_t, problem_.in_goal(x));
+    if constexpr (kKeyedBound) key_.push_back(bound_key(x));
     index_te_.insert(v, merge);
     if (in_t) {
       if (carrt()) index_t_.insert(v, merge);
@@ -1758,6 +1764,9 @@ class Planner {
   PlannerSettings s_;
   kernels::Rng rng_;  // ce_extend() for tests; solves draw from per-sample streams
   Tree tree_;
+  /// bound_key of every vertex, where the objective has one (kKeyedBound);
+  /// the tree's threading contract (written only with it).
+  std::vector<double> key_;
   spatial::KdIndex<D> index_te_;  // all of T_e (Near)
   spatial::KdIndex<D> index_t_;   // T only (Nearest); unused unless CARRT*
   tbb::task_arena arena_;
