@@ -363,28 +363,38 @@ TEST(ParallelKdIndex, ConcurrentRadiusQueriesMatchSerialOnes) {
 
 // |V_e| never exceeds max_vertices; at the cap the solve keeps rewiring, the
 // trees stay consistent and the result is the same on one and two workers.
+// Both objectives: mechanical work's refinement bounds from the stored heights.
 TEST(ParallelVertexCap, NeverExceededAndStillConsistent) {
-  const auto s = bumpy_with_obstacles(CostType::Integral);
-  const auto problem = make_integral_problem(s);
-  for (const auto kind : {PlannerKind::RrtStar, PlannerKind::CarrtW}) {
-    auto settings = iterations(3000, 2, 4);
-    settings.max_vertices = 600;
-    Planner two(problem, kind, settings);
-    const auto r = two.solve();
-    EXPECT_EQ(r.stats.vertices_te, 600u);
-    EXPECT_EQ(two.tree().size(), 600u);
-    EXPECT_GT(r.stats.rewire_only_iterations, 1000u);
-    test::expect_tree_invariants(problem, two.tree());
-    expect_honest(s, r);
-    settings.threads = 1;
-    Planner one(problem, kind, settings);
-    const auto r1 = one.solve();
-    EXPECT_EQ(r1.path, r.path);
-    EXPECT_EQ(r1.cost, r.cost);
+  for (const auto type : {CostType::Integral, CostType::MechanicalWork}) {
+    const auto s = bumpy_with_obstacles(type);
+    auto run = [&](const auto& problem) {
+      for (const auto kind : {PlannerKind::RrtStar, PlannerKind::CarrtW}) {
+        SCOPED_TRACE(test::test_name(kind));
+        auto settings = iterations(3000, 2, 4);
+        settings.max_vertices = 600;
+        Planner two(problem, kind, settings);
+        const auto r = two.solve();
+        EXPECT_EQ(r.stats.vertices_te, 600u);
+        EXPECT_EQ(two.tree().size(), 600u);
+        EXPECT_GT(r.stats.rewire_only_iterations, 1000u);
+        test::expect_tree_invariants(problem, two.tree());
+        expect_honest(s, r);
+        settings.threads = 1;
+        Planner one(problem, kind, settings);
+        const auto r1 = one.solve();
+        EXPECT_EQ(r1.path, r.path);
+        EXPECT_EQ(r1.cost, r.cost);
+      }
+    };
+    if (type == CostType::Integral)
+      run(make_integral_problem(s));
+    else
+      run(make_work_problem(s));
   }
   auto bad = iterations(10, 1);
   bad.max_vertices = 1;
-  EXPECT_THROW(plan(s, PlannerKind::RrtStar, bad), InputError);
+  EXPECT_THROW(plan(bumpy_with_obstacles(CostType::Integral), PlannerKind::RrtStar, bad),
+               InputError);
 }
 
 // Generous wall-clock bounds only (the tight targets live in bench/deadline_bench).

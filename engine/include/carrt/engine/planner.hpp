@@ -447,6 +447,14 @@ class Planner {
       return 0.0;
     }
   }
+  /// heuristic(pos[u], pos[v]) from the vertices' stored keys.
+  double vertex_heuristic(std::uint32_t u, std::uint32_t v) const {
+    if constexpr (kKeyedBound) {
+      return heuristic(tree_.pos[u], key_[u], tree_.pos[v], key_[v]);
+    } else {
+      return heuristic(tree_.pos[u], tree_.pos[v]);
+    }
+  }
   static double distance(const State& a, const State& b) {
     double s = 0;
     for (int k = 0; k < D; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
@@ -1213,7 +1221,7 @@ class Planner {
     double best_total = tree_.cost[v], best_edge = 0;
     for (const auto u : c.s.near) {
       if (u == v || u == tree_.parent[v]) continue;
-      if (!(tree_.cost[u] + heuristic(tree_.pos[u], tree_.pos[v]) < best_total)) continue;
+      if (!(tree_.cost[u] + vertex_heuristic(u, v) < best_total)) continue;
       const double e = edge_cost(tree_.pos[u], tree_.pos[v]);
       if (!(tree_.cost[u] + e < best_total) || !collision_free(c, tree_.pos[u], tree_.pos[v]))
         continue;
