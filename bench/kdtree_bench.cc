@@ -241,25 +241,28 @@ std::size_t run_step_limit(int argc, char** argv) {
 
 // (c) BM_NearOrder_*: putting a Near result of n points (random distances and
 // ids, an eighth of them tied) into the canonical (distance, id) order, with
-// std::sort and closer (the former emit_sorted) and with emit_sorted itself
-// (insertion sort up to detail::kInsertionSortMax points). Three runs on
-// 2026-12-17, std::sort / emit_sorted: 10 points 35-54 / 34-35 ns, 43 points
-// 747-815 / 424-468 ns (1.6-1.9x), 64 points 1 718-1 722 / 1 204-1 506 ns (1.1-1.4x).
-// With the limit at 160 (2026-12-24, one run): 83 points 2 346 / 1 555 ns (1.51x),
-// 160 points 5 459 / 4 442 ns (1.23x); 256 points are beyond it, so level.
-std::vector<std::vector<carrt::spatial::detail::Match>> near_sets(std::size_t n) {
+// std::sort and closer, with insertion sort (emit_sorted's path up to 160
+// points until 2026-12-24) and with emit_sorted itself: insertion up to
+// detail::kInsertionSortMax points, then ranks, which fall back to insertion
+// when two distances tie. BM_NearOrderUntied_*: the same without ties, as
+// Near sets of random samples are. One run on 2026-12-24, untied, insertion /
+// emit_sorted: 16 points 50 / 54 ns, 43 points 342 / 212 ns (1.6x), 83 points
+// 1 441 / 474 ns (3.0x), 160 points 4 098 / 1 231 ns (3.3x); tied, emit_sorted
+// pays the rank pass before falling back: 83 points 1 368 / 1 648 ns.
+// Earlier (2026-12-17), std::sort / insertion: 43 points 747-815 / 424-468 ns.
+std::vector<std::vector<carrt::spatial::detail::Match>> near_sets(std::size_t n, bool tied) {
   carrt::kernels::Rng rng(11);
   std::vector<std::vector<carrt::spatial::detail::Match>> sets(256);
   for (auto& m : sets)
     for (std::size_t i = 0; i < n; ++i)
       m.emplace_back(static_cast<std::size_t>(rng.uniform(0, 1e5)),
-                     rng.uniform(0, 1) < 0.125 ? 0.5 : rng.uniform(0, 1));
+                     tied && rng.uniform(0, 1) < 0.125 ? 0.5 : rng.uniform(0, 1));
   return sets;
 }
 
 template <class Sort>
-void near_order(benchmark::State& state, Sort&& sort) {
-  const auto sets = near_sets(static_cast<std::size_t>(state.range(0)));
+void near_order(benchmark::State& state, Sort&& sort, bool tied = true) {
+  const auto sets = near_sets(static_cast<std::size_t>(state.range(0)), tied);
   std::vector<carrt::spatial::detail::Match> m;
   std::vector<std::uint32_t> out;
   std::size_t k = 0;
@@ -284,6 +287,49 @@ void BM_NearOrder_EmitSorted(benchmark::State& state) {
   near_order(state, [](auto& m, auto& out) { carrt::spatial::detail::emit_sorted(m, out); });
 }
 BENCHMARK(BM_NearOrder_EmitSorted)->Arg(10)->Arg(43)->Arg(64)->Arg(83)->Arg(160)->Arg(256);
+
+void BM_NearOrder_Insertion(benchmark::State& state) {
+  near_order(state, [](auto& m, auto& out) {
+    carrt::spatial::detail::insertion_sort(m);
+    out.clear();
+    for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
+  });
+}
+BENCHMARK(BM_NearOrder_Insertion)->Arg(10)->Arg(43)->Arg(64)->Arg(83)->Arg(160);
+
+void BM_NearOrderUntied_EmitSorted(benchmark::State& state) {
+  near_order(
+      state, [](auto& m, auto& out) { carrt::spatial::detail::emit_sorted(m, out); }, false);
+}
+BENCHMARK(BM_NearOrderUntied_EmitSorted)
+    ->Arg(10)
+    ->Arg(16)
+    ->Arg(24)
+    ->Arg(43)
+    ->Arg(64)
+    ->Arg(83)
+    ->Arg(160)
+    ->Arg(256);
+
+void BM_NearOrderUntied_Insertion(benchmark::State& state) {
+  near_order(
+      state,
+      [](auto& m, auto& out) {
+        carrt::spatial::detail::insertion_sort(m);
+        out.clear();
+        for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
+      },
+      false);
+}
+BENCHMARK(BM_NearOrderUntied_Insertion)
+    ->Arg(10)
+    ->Arg(16)
+    ->Arg(24)
+    ->Arg(43)
+    ->Arg(64)
+    ->Arg(83)
+    ->Arg(160)
+    ->Arg(256);
 
 int main(int argc, char** argv) {
   const std::size_t step_limit = run_step_limit(argc, argv);

@@ -188,12 +188,13 @@ TEST(ForestIndexScratch, HoldsEachResultWithItsSquaredDistance) {
   }
 }
 
-// Near results are sorted by insertion up to kInsertionSortMax points and by
-// std::sort beyond: the same order either way, ties (equal distances) broken by id.
-TEST(EmitSorted, InsertionSortGivesTheCanonicalOrder) {
+// Near results are sorted by insertion up to kInsertionSortMax points, by ranks
+// up to kRankSortMax (falling back to insertion when two distances tie) and by
+// std::sort beyond: the same order every way, ties (equal distances) broken by id.
+TEST(EmitSorted, EveryPathGivesTheCanonicalOrder) {
   kernels::Rng rng(29);
-  for (int trial = 0; trial < 600; ++trial) {
-    const auto n = static_cast<std::size_t>(trial % (detail::kInsertionSortMax + 8));
+  for (int trial = 0; trial < 900; ++trial) {
+    const auto n = static_cast<std::size_t>(trial % (detail::kRankSortMax + 8));
     std::vector<detail::Match> m;
     for (std::size_t i = 0; i < n; ++i) {
       const double d2 =
@@ -201,6 +202,11 @@ TEST(EmitSorted, InsertionSortGivesTheCanonicalOrder) {
       m.emplace_back(static_cast<std::size_t>(rng.uniform(0, 4e9)), d2);
     }
     if (trial % 50 == 7 && n > 0) m[n / 2].second = -0.0;  // equal to +0.0: a tie
+    if (trial % 3 == 1 && n > 1) m[n - 1].second = m[trial % (n - 1)].second;  // one tied pair
+    if (trial % 3 == 2 && n > 1 && trial % 7 == 0) {  // +0 and -0: a tie by value, not by bits
+      m[0].second = 0.0;
+      m[n - 1].second = -0.0;
+    }
     std::vector<detail::Match> expected = m;
     std::sort(expected.begin(), expected.end(), [](const detail::Match& a, const detail::Match& b) {
       return a.second < b.second || (a.second == b.second && a.first < b.first);

@@ -19,6 +19,8 @@
 #include <utility>
 #include <vector>
 
+#include "carrt/kernels/simd.hpp"
+
 namespace carrt::spatial::detail {
 
 /// Summed in dimension order with (q - p)^2 terms, exactly as nanoflann's
@@ -47,27 +49,77 @@ struct Closer {
 };
 inline constexpr Closer closer{};
 
-/// Near sets of up to this many points are sorted by insertion. A 2-D Near set
-/// with the rewire factor 1.5 holds about 80 points after 30 000 vertices.
-inline constexpr std::size_t kInsertionSortMax = 160;
+/// Near sets of up to this many points are sorted by insertion, up to
+/// kRankSortMax by ranks, beyond by std::sort. A 2-D Near set with the rewire
+/// factor 1.5 holds about 80 points after 30 000 vertices.
+inline constexpr std::size_t kInsertionSortMax = 16;
+inline constexpr std::size_t kRankSortMax = 256;
+
+/// Insertion sort by closer.
+inline void insertion_sort(std::vector<Match>& matches) {
+  for (std::size_t i = 1; i < matches.size(); ++i) {
+    const Match x = matches[i];
+    std::size_t j = i;
+    for (; j > 0 && closer(x, matches[j - 1]); --j) matches[j] = matches[j - 1];
+    matches[j] = x;
+  }
+}
+
+/// Sorts by closer through ranks: element i goes to the number of distances
+/// below its own, counted without a branch over a copy of the distances, a
+/// batch of elements per instruction. Equal distances (rare in a Near set,
+/// possible: +0 and -0, or two points placed symmetrically) would share a rank;
+/// such a set is detected and sorted by insertion instead, so the order is
+/// closer's either way. n <= kRankSortMax.
+inline void rank_sort(std::vector<Match>& matches) {
+  using kernels::simd::Batch;
+  constexpr std::size_t kLanes = kernels::simd::kLanes;
+  constexpr std::size_t kUnroll = 4;  // independent sums: the add is not one long chain
+  const std::size_t n = matches.size();
+  const std::size_t padded = (n + kUnroll - 1) / kUnroll * kUnroll;
+  alignas(64) std::array<double, kRankSortMax + kLanes + kUnroll> d;
+  std::array<Match, kRankSortMax> copy;
+  for (std::size_t i = 0; i < n; ++i) {
+    d[i] = matches[i].second;
+    copy[i] = matches[i];
+  }
+  // Padding counts below nothing finite; lanes past n are never written out.
+  for (std::size_t i = n; i < padded + kLanes; ++i) d[i] = std::numeric_limits<double>::infinity();
+  std::array<bool, kRankSortMax> taken{};
+  const Batch one(1.0), zero(0.0);
+  for (std::size_t b = 0; b < n; b += kLanes) {
+    const Batch mine = Batch::load_aligned(d.data() + b);
+    std::array<Batch, kUnroll> below;
+    below.fill(zero);
+    for (std::size_t j = 0; j < padded; j += kUnroll)
+      for (std::size_t u = 0; u < kUnroll; ++u)
+        below[u] += xsimd::select(Batch(d[j + u]) < mine, one, zero);
+    alignas(64) std::array<double, kLanes> rank;
+    ((below[0] + below[1]) + (below[2] + below[3])).store_aligned(rank.data());
+    for (std::size_t k = 0; k < kLanes && b + k < n; ++k) {
+      const auto r = static_cast<std::size_t>(rank[k]);
+      if (taken[r]) {  // a tie: two elements with the same count below
+        for (std::size_t i = 0; i < n; ++i) matches[i] = copy[i];
+        insertion_sort(matches);
+        return;
+      }
+      taken[r] = true;
+      matches[r] = copy[b + k];
+    }
+  }
+}
 
 /// Sorts `matches` (whose .first already holds arena ids) canonically and
-/// writes the ids to `out`. A Near set holds a few dozen points, where an
-/// insertion sort beats std::sort (BM_NearOrder_*: 1.6-1.9x at 43 points,
-/// about 1.4x at 83, 1.2x at 160, level at 10 and near 256; std::sort's
-/// mispredicted comparisons cost more than insertion's moves up to there);
-/// the comparison is the same, so is the order.
+/// writes the ids to `out`. A Near set holds a few dozen points, where
+/// counting ranks beats insertion and std::sort, and a handful, where
+/// insertion wins (BM_NearOrder*); the comparison is the same, so is the order.
 inline void emit_sorted(std::vector<Match>& matches, std::vector<std::uint32_t>& out) {
-  if (matches.size() <= kInsertionSortMax) {
-    for (std::size_t i = 1; i < matches.size(); ++i) {
-      const Match x = matches[i];
-      std::size_t j = i;
-      for (; j > 0 && closer(x, matches[j - 1]); --j) matches[j] = matches[j - 1];
-      matches[j] = x;
-    }
-  } else {
+  if (matches.size() <= kInsertionSortMax)
+    insertion_sort(matches);
+  else if (matches.size() <= kRankSortMax)
+    rank_sort(matches);
+  else
     std::sort(matches.begin(), matches.end(), closer);
-  }
   out.clear();
   for (const auto& m : matches) out.push_back(static_cast<std::uint32_t>(m.first));
 }
