@@ -249,6 +249,10 @@ std::size_t run_step_limit(int argc, char** argv) {
 // emit_sorted: 16 points 50 / 54 ns, 43 points 342 / 212 ns (1.6x), 83 points
 // 1 441 / 474 ns (3.0x), 160 points 4 098 / 1 231 ns (3.3x); tied, emit_sorted
 // pays the rank pass before falling back: 83 points 1 368 / 1 648 ns.
+// Beyond 256 points (the goal region's Near sets, filled by goal-biased
+// samples) emit_sorted sorts by buckets: untied, std::sort / emit_sorted, 512
+// points 26 906 / 7 733 ns (3.5x), 1 024 points 58 851 / 14 831 ns (4.0x);
+// BM_NearOrderUntied_Buckets shows buckets alone, slower than ranks below 256.
 // Earlier (2026-12-17), std::sort / insertion: 43 points 747-815 / 424-468 ns.
 std::vector<std::vector<carrt::spatial::detail::Match>> near_sets(std::size_t n, bool tied) {
   carrt::kernels::Rng rng(11);
@@ -281,12 +285,28 @@ void BM_NearOrder_StdSort(benchmark::State& state) {
     for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
   });
 }
-BENCHMARK(BM_NearOrder_StdSort)->Arg(10)->Arg(43)->Arg(64)->Arg(83)->Arg(160)->Arg(256);
+BENCHMARK(BM_NearOrder_StdSort)
+    ->Arg(10)
+    ->Arg(43)
+    ->Arg(64)
+    ->Arg(83)
+    ->Arg(160)
+    ->Arg(256)
+    ->Arg(512)
+    ->Arg(1024);
 
 void BM_NearOrder_EmitSorted(benchmark::State& state) {
   near_order(state, [](auto& m, auto& out) { carrt::spatial::detail::emit_sorted(m, out); });
 }
-BENCHMARK(BM_NearOrder_EmitSorted)->Arg(10)->Arg(43)->Arg(64)->Arg(83)->Arg(160)->Arg(256);
+BENCHMARK(BM_NearOrder_EmitSorted)
+    ->Arg(10)
+    ->Arg(43)
+    ->Arg(64)
+    ->Arg(83)
+    ->Arg(160)
+    ->Arg(256)
+    ->Arg(512)
+    ->Arg(1024);
 
 void BM_NearOrder_Insertion(benchmark::State& state) {
   near_order(state, [](auto& m, auto& out) {
@@ -301,15 +321,8 @@ void BM_NearOrderUntied_EmitSorted(benchmark::State& state) {
   near_order(
       state, [](auto& m, auto& out) { carrt::spatial::detail::emit_sorted(m, out); }, false);
 }
-BENCHMARK(BM_NearOrderUntied_EmitSorted)
-    ->Arg(10)
-    ->Arg(16)
-    ->Arg(24)
-    ->Arg(43)
-    ->Arg(64)
-    ->Arg(83)
-    ->Arg(160)
-    ->Arg(256);
+BENCHMARK(BM_NearOrderUntied_EmitSorted)->DenseRange(16, 24, 8)->Arg(10)->Arg(43)->Arg(64);
+BENCHMARK(BM_NearOrderUntied_EmitSorted)->Arg(83)->Arg(160)->Arg(256)->Arg(512)->Arg(1024);
 
 void BM_NearOrderUntied_Insertion(benchmark::State& state) {
   near_order(
@@ -321,6 +334,30 @@ void BM_NearOrderUntied_Insertion(benchmark::State& state) {
       },
       false);
 }
+void BM_NearOrderUntied_StdSort(benchmark::State& state) {
+  near_order(
+      state,
+      [](auto& m, auto& out) {
+        std::sort(m.begin(), m.end(), carrt::spatial::detail::closer);
+        out.clear();
+        for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
+      },
+      false);
+}
+BENCHMARK(BM_NearOrderUntied_StdSort)->Arg(83)->Arg(256)->Arg(512)->Arg(1024);
+
+void BM_NearOrderUntied_Buckets(benchmark::State& state) {
+  near_order(
+      state,
+      [](auto& m, auto& out) {
+        carrt::spatial::detail::bucket_sort(m, out);
+        out.clear();
+        for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
+      },
+      false);
+}
+BENCHMARK(BM_NearOrderUntied_Buckets)->Arg(43)->Arg(83)->Arg(160)->Arg(256)->Arg(512)->Arg(1024);
+
 BENCHMARK(BM_NearOrderUntied_Insertion)
     ->Arg(10)
     ->Arg(16)

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <tuple>
 #include <vector>
 
@@ -190,11 +191,12 @@ TEST(ForestIndexScratch, HoldsEachResultWithItsSquaredDistance) {
 
 // Near results are sorted by insertion up to kInsertionSortMax points, by ranks
 // up to kRankSortMax (falling back to insertion when two distances tie) and by
-// std::sort beyond: the same order every way, ties (equal distances) broken by id.
+// buckets beyond: the same order every way, ties (equal distances) broken by id.
 TEST(EmitSorted, EveryPathGivesTheCanonicalOrder) {
   kernels::Rng rng(29);
-  for (int trial = 0; trial < 900; ++trial) {
-    const auto n = static_cast<std::size_t>(trial % (detail::kRankSortMax + 8));
+  for (int trial = 0; trial < 1200; ++trial) {
+    const auto n = static_cast<std::size_t>(trial % 4 == 3 ? 250 + (trial * 7) % 1200
+                                                           : trial % (detail::kRankSortMax + 8));
     std::vector<detail::Match> m;
     for (std::size_t i = 0; i < n; ++i) {
       const double d2 =
@@ -207,6 +209,7 @@ TEST(EmitSorted, EveryPathGivesTheCanonicalOrder) {
       m[0].second = 0.0;
       m[n - 1].second = -0.0;
     }
+    if (trial % 11 == 5 && n > 2) m[1].second = std::numeric_limits<double>::infinity();
     std::vector<detail::Match> expected = m;
     std::sort(expected.begin(), expected.end(), [](const detail::Match& a, const detail::Match& b) {
       return a.second < b.second || (a.second == b.second && a.first < b.first);

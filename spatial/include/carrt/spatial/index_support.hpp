@@ -50,19 +50,22 @@ struct Closer {
 inline constexpr Closer closer{};
 
 /// Near sets of up to this many points are sorted by insertion, up to
-/// kRankSortMax by ranks, beyond by std::sort. A 2-D Near set with the rewire
+/// kRankSortMax by ranks, beyond by buckets. A 2-D Near set with the rewire
 /// factor 1.5 holds about 80 points after 30 000 vertices.
 inline constexpr std::size_t kInsertionSortMax = 16;
 inline constexpr std::size_t kRankSortMax = 256;
 
-/// Insertion sort by closer.
-inline void insertion_sort(std::vector<Match>& matches) {
-  for (std::size_t i = 1; i < matches.size(); ++i) {
-    const Match x = matches[i];
-    std::size_t j = i;
-    for (; j > 0 && closer(x, matches[j - 1]); --j) matches[j] = matches[j - 1];
-    matches[j] = x;
+/// Insertion sort by closer of [first, last).
+inline void insertion_sort(Match* first, Match* last) {
+  for (Match* i = first + (first != last); i < last; ++i) {
+    const Match x = *i;
+    Match* j = i;
+    for (; j > first && closer(x, *(j - 1)); --j) *j = *(j - 1);
+    *j = x;
   }
+}
+inline void insertion_sort(std::vector<Match>& matches) {
+  insertion_sort(matches.data(), matches.data() + matches.size());
 }
 
 /// Sorts by closer through ranks: element i goes to the number of distances
@@ -109,17 +112,52 @@ inline void rank_sort(std::vector<Match>& matches) {
   }
 }
 
+/// Sorts by closer through buckets of the squared distance, about four points
+/// each, then insertion within a bucket. The bucket is floor(d2 * scale),
+/// monotone in d2, so a smaller distance is never in a later bucket and
+/// sorting within buckets gives closer's order. Points uniform in a ball of
+/// the plane have uniform squared distances, so the buckets stay even; the
+/// large sets come from dense clusters (the goal region, which goal-biased
+/// samples fill), which stay spread too. `bucket_of` is scratch.
+inline void bucket_sort(std::vector<Match>& matches, std::vector<std::uint32_t>& bucket_of) {
+  const std::size_t n = matches.size();
+  double top = 0;
+  for (const auto& m : matches) top = std::max(top, m.second);
+  const std::size_t buckets = n / 4 + 1;
+  // An infinite (or zero) top puts every point in bucket 0: slow, still right.
+  const double scale = top > 0 && top < std::numeric_limits<double>::infinity()
+                           ? static_cast<double>(buckets) / top
+                           : 0.0;
+  std::vector<std::uint32_t> end(buckets + 1, 0);
+  bucket_of.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = matches[i].second * scale;  // NaN (inf * 0) goes last, not to a cast
+    const std::size_t b =
+        x < static_cast<double>(buckets) ? (x > 0 ? static_cast<std::size_t>(x) : 0) : buckets - 1;
+    bucket_of[i] = static_cast<std::uint32_t>(b);
+    ++end[b + 1];
+  }
+  for (std::size_t b = 1; b <= buckets; ++b) end[b] += end[b - 1];  // end[b]: bucket b's start
+  std::vector<Match> sorted(n);
+  for (std::size_t i = 0; i < n; ++i) sorted[end[bucket_of[i]]++] = matches[i];
+  // Now end[b] is bucket b's end, and end[b - 1] (0 for b = 0) its start.
+  for (std::size_t b = 0, start = 0; b < buckets; start = end[b], ++b)
+    insertion_sort(sorted.data() + start, sorted.data() + end[b]);
+  matches.swap(sorted);
+}
+
 /// Sorts `matches` (whose .first already holds arena ids) canonically and
 /// writes the ids to `out`. A Near set holds a few dozen points, where
 /// counting ranks beats insertion and std::sort, and a handful, where
-/// insertion wins (BM_NearOrder*); the comparison is the same, so is the order.
+/// insertion wins; around the goal it holds hundreds, where buckets win
+/// (BM_NearOrder*). The comparison is the same, so is the order.
 inline void emit_sorted(std::vector<Match>& matches, std::vector<std::uint32_t>& out) {
   if (matches.size() <= kInsertionSortMax)
     insertion_sort(matches);
   else if (matches.size() <= kRankSortMax)
     rank_sort(matches);
   else
-    std::sort(matches.begin(), matches.end(), closer);
+    bucket_sort(matches, out);
   out.clear();
   for (const auto& m : matches) out.push_back(static_cast<std::uint32_t>(m.first));
 }
