@@ -1018,9 +1018,13 @@ class Planner {
       auto scope = c.prof.scope(Phase::Near);
       index_te_.radius(x_new.data(), near_radius(), c.s.near, c.s.kd);
       c.prof.add_items(Phase::Near, c.s.near.size());
+      // Filled by index: push_back stayed an out-of-line call per point, 5.7 %
+      // of a long P2 solve (`perf record`), for sets of up to ~1 000 points.
+      std::size_t k = cand.size();
+      cand.resize(k + c.s.near.size());
       for (const auto u : c.s.near)
-        if (u != nearest)
-          cand.push_back({u, &tree_.pos[u], tree_.cost[u], kUnknown, 0, kUnknown, -1});
+        if (u != nearest) cand[k++] = {u, &tree_.pos[u], tree_.cost[u], kUnknown, 0, kUnknown, -1};
+      cand.resize(k);
       return;
     }
     Candidate first = memo->cand[0];
