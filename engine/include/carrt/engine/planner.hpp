@@ -1055,9 +1055,12 @@ class Planner {
       std::sort(fresh.begin(), fresh.end());
       c.prof.add_items(Phase::Near, fresh.size());
       std::size_t f = 0;
+      // Filled by index, as above (this is the serial commit's copy of the set).
+      std::size_t k = cand.size();
+      cand.resize(k + memo->cand.size() - 1 + fresh.size());
       auto push_fresh = [&] {
         const auto u = fresh[f++].second;
-        cand.push_back({u, &tree_.pos[u], tree_.cost[u], kUnknown, 0, kUnknown, -1});
+        cand[k++] = {u, &tree_.pos[u], tree_.cost[u], kUnknown, 0, kUnknown, -1};
       };
       for (std::size_t i = 1; i < memo->cand.size(); ++i) {
         Candidate cd = memo->cand[i];
@@ -1073,11 +1076,12 @@ class Planner {
         cd.cost = live_cost(cd);
         if constexpr (kReuseOrder) {
           same_costs &= cd.cost == memo->cand[i].cost;
-          kept[i] = cand.size();
+          kept[i] = k;
         }
-        cand.push_back(cd);
+        cand[k++] = cd;
       }
       while (f < fresh.size()) push_fresh();
+      cand.resize(k);
       if (!fresh.empty()) return;
     }
     // Same candidates (or a subset) at the same costs: the speculation's order,
