@@ -264,10 +264,12 @@ std::vector<std::vector<carrt::spatial::detail::Match>> near_sets(std::size_t n,
   return sets;
 }
 
-template <class Sort>
-void near_order(benchmark::State& state, Sort&& sort, bool tied = true) {
+using carrt::spatial::detail::Match;
+
+void near_order(benchmark::State& state,
+                void (*sort)(std::vector<Match>&, std::vector<std::uint32_t>&), bool tied) {
   const auto sets = near_sets(static_cast<std::size_t>(state.range(0)), tied);
-  std::vector<carrt::spatial::detail::Match> m;
+  std::vector<Match> m;
   std::vector<std::uint32_t> out;
   std::size_t k = 0;
   for (auto _ : state) {
@@ -278,95 +280,50 @@ void near_order(benchmark::State& state, Sort&& sort, bool tied = true) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
-void BM_NearOrder_StdSort(benchmark::State& state) {
-  near_order(state, [](auto& m, auto& out) {
-    std::sort(m.begin(), m.end(), carrt::spatial::detail::closer);
-    out.clear();
-    for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
-  });
+// Each orders m and writes the ids to out, as emit_sorted does.
+void ids_of(const std::vector<Match>& m, std::vector<std::uint32_t>& out) {
+  out.clear();
+  for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
 }
-BENCHMARK(BM_NearOrder_StdSort)
-    ->Arg(10)
-    ->Arg(43)
-    ->Arg(64)
-    ->Arg(83)
-    ->Arg(160)
-    ->Arg(256)
-    ->Arg(512)
-    ->Arg(1024);
+void by_std_sort(std::vector<Match>& m, std::vector<std::uint32_t>& out) {
+  std::sort(m.begin(), m.end(), carrt::spatial::detail::closer);
+  ids_of(m, out);
+}
+void by_insertion(std::vector<Match>& m, std::vector<std::uint32_t>& out) {
+  carrt::spatial::detail::insertion_sort(m);
+  ids_of(m, out);
+}
+void by_buckets(std::vector<Match>& m, std::vector<std::uint32_t>& out) {
+  carrt::spatial::detail::bucket_sort(m, out);
+  ids_of(m, out);
+}
+void by_emit_sorted(std::vector<Match>& m, std::vector<std::uint32_t>& out) {
+  carrt::spatial::detail::emit_sorted(m, out);
+}
 
-void BM_NearOrder_EmitSorted(benchmark::State& state) {
-  near_order(state, [](auto& m, auto& out) { carrt::spatial::detail::emit_sorted(m, out); });
-}
-BENCHMARK(BM_NearOrder_EmitSorted)
-    ->Arg(10)
-    ->Arg(43)
-    ->Arg(64)
-    ->Arg(83)
-    ->Arg(160)
-    ->Arg(256)
-    ->Arg(512)
-    ->Arg(1024);
+void BM_NearOrder_StdSort(benchmark::State& s) { near_order(s, by_std_sort, true); }
+void BM_NearOrder_EmitSorted(benchmark::State& s) { near_order(s, by_emit_sorted, true); }
+void BM_NearOrder_Insertion(benchmark::State& s) { near_order(s, by_insertion, true); }
+void BM_NearOrderUntied_StdSort(benchmark::State& s) { near_order(s, by_std_sort, false); }
+void BM_NearOrderUntied_EmitSorted(benchmark::State& s) { near_order(s, by_emit_sorted, false); }
+void BM_NearOrderUntied_Insertion(benchmark::State& s) { near_order(s, by_insertion, false); }
+void BM_NearOrderUntied_Buckets(benchmark::State& s) { near_order(s, by_buckets, false); }
 
-void BM_NearOrder_Insertion(benchmark::State& state) {
-  near_order(state, [](auto& m, auto& out) {
-    carrt::spatial::detail::insertion_sort(m);
-    out.clear();
-    for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
-  });
+// Sizes: a handful (insertion's range), a 2-D Near set's few dozen (ranks),
+// the goal region's hundreds (buckets).
+void small_and_large(benchmark::internal::Benchmark* b) {
+  for (const int n : {10, 43, 64, 83, 160, 256, 512, 1024}) b->Arg(n);
 }
-BENCHMARK(BM_NearOrder_Insertion)->Arg(10)->Arg(43)->Arg(64)->Arg(83)->Arg(160);
-
-void BM_NearOrderUntied_EmitSorted(benchmark::State& state) {
-  near_order(
-      state, [](auto& m, auto& out) { carrt::spatial::detail::emit_sorted(m, out); }, false);
+void up_to_ranks(benchmark::internal::Benchmark* b) {
+  for (const int n : {10, 16, 24, 43, 64, 83, 160, 256}) b->Arg(n);
 }
-BENCHMARK(BM_NearOrderUntied_EmitSorted)->DenseRange(16, 24, 8)->Arg(10)->Arg(43)->Arg(64);
-BENCHMARK(BM_NearOrderUntied_EmitSorted)->Arg(83)->Arg(160)->Arg(256)->Arg(512)->Arg(1024);
-
-void BM_NearOrderUntied_Insertion(benchmark::State& state) {
-  near_order(
-      state,
-      [](auto& m, auto& out) {
-        carrt::spatial::detail::insertion_sort(m);
-        out.clear();
-        for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
-      },
-      false);
-}
-void BM_NearOrderUntied_StdSort(benchmark::State& state) {
-  near_order(
-      state,
-      [](auto& m, auto& out) {
-        std::sort(m.begin(), m.end(), carrt::spatial::detail::closer);
-        out.clear();
-        for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
-      },
-      false);
-}
+BENCHMARK(BM_NearOrder_StdSort)->Apply(small_and_large);
+BENCHMARK(BM_NearOrder_EmitSorted)->Apply(small_and_large);
+BENCHMARK(BM_NearOrder_Insertion)->Apply(up_to_ranks);
 BENCHMARK(BM_NearOrderUntied_StdSort)->Arg(83)->Arg(256)->Arg(512)->Arg(1024);
-
-void BM_NearOrderUntied_Buckets(benchmark::State& state) {
-  near_order(
-      state,
-      [](auto& m, auto& out) {
-        carrt::spatial::detail::bucket_sort(m, out);
-        out.clear();
-        for (const auto& x : m) out.push_back(static_cast<std::uint32_t>(x.first));
-      },
-      false);
-}
+BENCHMARK(BM_NearOrderUntied_EmitSorted)->Apply(up_to_ranks)->Arg(512)->Arg(1024);
+BENCHMARK(BM_NearOrderUntied_Insertion)->Apply(up_to_ranks);
 BENCHMARK(BM_NearOrderUntied_Buckets)->Arg(43)->Arg(83)->Arg(160)->Arg(256)->Arg(512)->Arg(1024);
-
-BENCHMARK(BM_NearOrderUntied_Insertion)
-    ->Arg(10)
-    ->Arg(16)
-    ->Arg(24)
-    ->Arg(43)
-    ->Arg(64)
-    ->Arg(83)
-    ->Arg(160)
-    ->Arg(256);
 
 int main(int argc, char** argv) {
   const std::size_t step_limit = run_step_limit(argc, argv);
