@@ -441,19 +441,23 @@ class Planner {
   /// speculative point not yet inserted.
   double key_of(Candidate& cd) const {
     if constexpr (kKeyedBound) {
-      if (std::isnan(cd.key)) cd.key = cd.v != kNoVertex ? key_[cd.v] : bound_key(*cd.p);
+      if (std::isnan(cd.key)) cd.key = cd.v != kNoVertex ? vertex_key(cd.v) : bound_key(*cd.p);
       return cd.key;
+    } else {
+      return 0.0;
+    }
+  }
+  /// A vertex's stored bound key (0 where the objective has none).
+  double vertex_key(std::uint32_t v) const {
+    if constexpr (kKeyedBound) {
+      return key_[v];
     } else {
       return 0.0;
     }
   }
   /// heuristic(pos[u], pos[v]) from the vertices' stored keys.
   double vertex_heuristic(std::uint32_t u, std::uint32_t v) const {
-    if constexpr (kKeyedBound) {
-      return heuristic(tree_.pos[u], key_[u], tree_.pos[v], key_[v]);
-    } else {
-      return heuristic(tree_.pos[u], tree_.pos[v]);
-    }
+    return heuristic(tree_.pos[u], vertex_key(u), tree_.pos[v], vertex_key(v));
   }
   static double distance(const State& a, const State& b) {
     double s = 0;
@@ -1174,7 +1178,7 @@ class Planner {
   void rewire(Ctx& c, std::uint32_t v, std::size_t chosen, bool into_t) {
     const State x_new = tree_.pos[v];
     const double c_v = tree_.cost[v];  // rewiring below v does not change it
-    [[maybe_unused]] const double k_v = bound_key(x_new);
+    [[maybe_unused]] const double k_v = vertex_key(v);
     for (std::size_t i = 0; i < c.s.cand.size(); ++i) {
       if (i == chosen) continue;
       Candidate& cd = c.s.cand[i];
