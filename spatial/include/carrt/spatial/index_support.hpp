@@ -118,7 +118,10 @@ inline void rank_sort(std::vector<Match>& matches) {
 /// sorting within buckets gives closer's order. Points uniform in a ball of
 /// the plane have uniform squared distances, so the buckets stay even; the
 /// large sets come from dense clusters (the goal region, which goal-biased
-/// samples fill), which stay spread too. `bucket_of` is scratch.
+/// samples fill), which stay spread too. `bucket_of` is scratch. The scatter
+/// goes to a fresh buffer: distributing in place by swaps, which needs no
+/// allocation, measured 1.7x slower (BM_NearOrderUntied_Buckets, 512 points:
+/// 11.2 against 6.4-6.8 us, one run on 2026-12-24).
 inline void bucket_sort(std::vector<Match>& matches, std::vector<std::uint32_t>& bucket_of) {
   const std::size_t n = matches.size();
   double top = 0;
