@@ -40,8 +40,12 @@ void BM_ArmTorques(benchmark::State& state) {
 }
 BENCHMARK(BM_ArmTorques);
 
-// One 10-D edge of joint-space length 0.5 rad (25 steps of 0.02 rad per arm).
-template <ArmEnergyModel M>
+using EdgeEnergy = double (*)(const ArmSide*, std::size_t, const double*, const double*,
+                              const kernels::ArmEnergyParams&);
+
+// One 10-D edge of joint-space length 0.5 rad (25 steps of 0.02 rad per arm),
+// by the batched kernel and by its scalar reference (compare the two in one run).
+template <ArmEnergyModel M, EdgeEnergy Energy>
 void BM_ArmEdgeEnergy(benchmark::State& state) {
   const auto qs = random_states(256);
   std::vector<std::array<double, 10>> to(qs.size());
@@ -58,12 +62,18 @@ void BM_ArmEdgeEnergy(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const std::size_t k = i++ & 255;
-    benchmark::DoNotOptimize(kernels::arm_edge_energy(sides, 2, qs[k].data(), to[k].data(), p));
+    benchmark::DoNotOptimize(Energy(sides, 2, qs[k].data(), to[k].data(), p));
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
-BENCHMARK(BM_ArmEdgeEnergy<ArmEnergyModel::Abs>)->Name("BM_ArmEdgeEnergy/abs");
-BENCHMARK(BM_ArmEdgeEnergy<ArmEnergyModel::MechanicalWork>)->Name("BM_ArmEdgeEnergy/mw");
+BENCHMARK(BM_ArmEdgeEnergy<ArmEnergyModel::Abs, kernels::arm_edge_energy>)
+    ->Name("BM_ArmEdgeEnergy/abs");
+BENCHMARK(BM_ArmEdgeEnergy<ArmEnergyModel::MechanicalWork, kernels::arm_edge_energy>)
+    ->Name("BM_ArmEdgeEnergy/mw");
+BENCHMARK(BM_ArmEdgeEnergy<ArmEnergyModel::Abs, kernels::arm_edge_energy_reference>)
+    ->Name("BM_ArmEdgeEnergyReference/abs");
+BENCHMARK(BM_ArmEdgeEnergy<ArmEnergyModel::MechanicalWork, kernels::arm_edge_energy_reference>)
+    ->Name("BM_ArmEdgeEnergyReference/mw");
 
 void BM_ArmCollision(benchmark::State& state) {
   const std::vector<spatial::Box3> boxes = {{{0.12, -0.30, -0.02}, {0.40, 0.30, 0.0}},

@@ -215,6 +215,45 @@ TEST(ArmEnergy, ConvergesWithTheIntegrationStep) {
   }
 }
 
+// The batched kernel (a batch of consecutive integration points per call, the
+// batch sincos) against the scalar reference (one point at a time through
+// nao_arm_fk): both models, one and two arms, steps from 1 point to ~150, so
+// every count of points left over in the last batch comes up.
+TEST(ArmEnergy, BatchedKernelMatchesTheScalarReference) {
+  kernels::Rng rng(31);
+  const ArmSide sides[2] = {ArmSide::Right, ArmSide::Left};
+  int compared = 0;
+  for (const ArmEnergyModel model : {ArmEnergyModel::Abs, ArmEnergyModel::MechanicalWork}) {
+    for (const std::size_t arms : {std::size_t{1}, std::size_t{2}}) {
+      for (int i = 0; i < 150; ++i) {
+        std::array<double, 10> a{}, b{};
+        for (std::size_t arm = 0; arm < arms; ++arm) {
+          const Q qa = random_q(rng, sides[arm]), qb = random_q(rng, sides[arm]);
+          std::copy(qa.begin(), qa.end(), a.begin() + 5 * static_cast<std::ptrdiff_t>(arm));
+          std::copy(qb.begin(), qb.end(), b.begin() + 5 * static_cast<std::ptrdiff_t>(arm));
+        }
+        // Shrink towards a (the limits are a box, so b stays inside): lengths
+        // from a few hundredths of a step to the whole span.
+        const double shrink = i % 3 == 0 ? rng.uniform(0.0, 0.05) : rng.uniform(0.0, 1.0);
+        for (std::size_t k = 0; k < 5 * arms; ++k) b[k] = a[k] + shrink * (b[k] - a[k]);
+        kernels::ArmEnergyParams p;
+        p.model = model;
+        p.step = i % 2 == 0 ? 0.02 : 0.05;
+        const double batched = kernels::arm_edge_energy(sides, arms, a.data(), b.data(), p);
+        const double reference =
+            kernels::arm_edge_energy_reference(sides, arms, a.data(), b.data(), p);
+        ASSERT_NEAR(batched, reference, 1e-12 * (1.0 + reference))
+            << "edge " << i << ", " << arms << " arm(s), step " << p.step;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 600);
+  const std::array<double, 10> same{};
+  kernels::ArmEnergyParams p;
+  EXPECT_EQ(kernels::arm_edge_energy(sides, 2, same.data(), same.data(), p), 0.0);
+}
+
 // ---- 3-D collision primitives against brute-force sampling ----------------------------------
 
 double point_box_distance(const Vector3d& p, const spatial::Box3& b) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "carrt/kernels/simd.hpp"
@@ -131,8 +132,8 @@ double nao_arm_potential(ArmSide side, const double* q) {
   return v;
 }
 
-double arm_edge_energy(const ArmSide* sides, std::size_t n_arms, const double* a, const double* b,
-                       const ArmEnergyParams& p) {
+double arm_edge_energy_reference(const ArmSide* sides, std::size_t n_arms, const double* a,
+                                 const double* b, const ArmEnergyParams& p) {
   const std::size_t dim = n_arms * kArmJoints;
   double len2 = 0;
   for (std::size_t k = 0; k < dim; ++k) len2 += (b[k] - a[k]) * (b[k] - a[k]);
@@ -178,6 +179,132 @@ double arm_edge_energy(const ArmSide* sides, std::size_t n_arms, const double* a
       }
       if (k > 0) energy += std::max(0.0, v - prev);
       prev = v;
+    }
+  }
+  return energy + p.epsilon * len;
+}
+
+namespace {
+
+/// What the energy needs of nao_arm_fk's chain, generic over T = double or
+/// simd::Batch (one configuration per lane): per joint the origin's and the
+/// axis's x and y, the centre of mass's x, y and z. Same products as
+/// nao_arm_fk (whose Eigen columns are col[c] here), so it agrees to rounding.
+template <class T>
+struct GravityChain {
+  T origin[kArmJoints][2], axis[kArmJoints][2], com[kArmJoints][3];
+};
+
+template <class T>
+void gravity_chain(ArmSide side, const T* q, GravityChain<T>& f) {
+  const double ys = side == ArmSide::Right ? 1.0 : -1.0;
+  T col[3][3] = {{T(1.0), T(0.0), T(0.0)}, {T(0.0), T(1.0), T(0.0)}, {T(0.0), T(0.0), T(1.0)}};
+  T p[3] = {T(0.0), T(0.0), T(0.0)};
+  for (int j = 0; j < kArmJoints; ++j) {
+    const T o0(kOrigin[j][0]), o1(ys * kOrigin[j][1]), o2(kOrigin[j][2]);
+    for (int r = 0; r < 3; ++r) p[r] = p[r] + (col[0][r] * o0 + col[1][r] * o1 + col[2][r] * o2);
+    T s(0.0), c(0.0);
+    simd::sincos(q[j], s, c);
+    const int u = (kAxis[j] + 1) % 3, v = (kAxis[j] + 2) % 3;
+    for (int r = 0; r < 3; ++r) {
+      const T cu = col[u][r], cv = col[v][r];
+      col[u][r] = c * cu + s * cv;
+      col[v][r] = c * cv - s * cu;
+    }
+    const T m0(kCom[j][0]), m1(ys * kCom[j][1]), m2(kCom[j][2]);
+    for (int r = 0; r < 2; ++r) {
+      f.origin[j][r] = p[r];
+      f.axis[j][r] = col[kAxis[j]][r];
+    }
+    for (int r = 0; r < 3; ++r)
+      f.com[j][r] = p[r] + (col[0][r] * m0 + col[1][r] * m1 + col[2][r] * m2);
+  }
+}
+
+/// nao_arm_torques(const ArmFrames&) on a chain.
+template <class T>
+void gravity_torques(const GravityChain<T>& f, T* tau) {
+  T mass(0.0), mx(0.0), my(0.0);
+  for (int j = kArmJoints - 1; j >= 0; --j) {
+    mass = mass + T(kMass[j]);
+    mx = mx + T(kMass[j]) * f.com[j][0];
+    my = my + T(kMass[j]) * f.com[j][1];
+    const T rx = mx - mass * f.origin[j][0], ry = my - mass * f.origin[j][1];
+    tau[j] = T(kArmGravity) * (f.axis[j][0] * ry - f.axis[j][1] * rx);
+  }
+}
+
+/// nao_arm_potential on a chain.
+template <class T>
+T gravity_potential(const GravityChain<T>& f) {
+  T v(0.0);
+  for (int j = 0; j < kArmJoints; ++j) v = v + T(kMass[j] * kArmGravity) * f.com[j][2];
+  return v;
+}
+
+}  // namespace
+
+double arm_edge_energy(const ArmSide* sides, std::size_t n_arms, const double* a, const double* b,
+                       const ArmEnergyParams& p) {
+  using simd::Batch;
+  constexpr std::size_t kLanes = simd::kLanes;
+  const std::size_t dim = n_arms * kArmJoints;
+  double len2 = 0;
+  for (std::size_t k = 0; k < dim; ++k) len2 += (b[k] - a[k]) * (b[k] - a[k]);
+  const double len = std::sqrt(len2);
+  if (len == 0) return 0.0;
+  const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(len / p.step)));
+  const double inv_n = 1.0 / static_cast<double>(n);
+  // Points k = 0..n of the motion, a batch of consecutive k at a time; lanes
+  // past n run on beyond b (finite angles) and are weighed by zero or not read.
+  alignas(64) std::array<double, kLanes> lane_k;
+  for (std::size_t l = 0; l < kLanes; ++l) lane_k[l] = static_cast<double>(l);
+  const Batch lanes = Batch::load_aligned(lane_k.data());
+  const Batch last(static_cast<double>(n));
+  auto points = [&](std::size_t k0, const double* qa, const double* qb, Batch* q) {
+    const Batch t = (lanes + Batch(static_cast<double>(k0))) * Batch(inv_n);
+    for (int j = 0; j < kArmJoints; ++j) q[j] = Batch(qa[j]) + t * Batch(qb[j] - qa[j]);
+  };
+  double energy = 0;
+  Batch q[kArmJoints];
+  GravityChain<Batch> f;
+  if (p.model == ArmEnergyModel::Abs) {
+    for (std::size_t arm = 0; arm < n_arms; ++arm) {
+      const double* qa = a + arm * kArmJoints;
+      const double* qb = b + arm * kArmJoints;
+      // Trapezoid rule on |tau_j|: end points weigh half.
+      Batch sum[kArmJoints];
+      for (auto& x : sum) x = Batch(0.0);
+      for (std::size_t k0 = 0; k0 <= n; k0 += kLanes) {
+        const Batch k = lanes + Batch(static_cast<double>(k0));
+        const Batch w =
+            simd::select(k > last, Batch(0.0),
+                         simd::select((k == Batch(0.0)) || (k == last), Batch(0.5), Batch(1.0)));
+        points(k0, qa, qb, q);
+        gravity_chain(sides[arm], q, f);
+        Batch tau[kArmJoints];
+        gravity_torques(f, tau);
+        for (int j = 0; j < kArmJoints; ++j) sum[j] = sum[j] + w * xsimd::abs(tau[j]);
+      }
+      for (int j = 0; j < kArmJoints; ++j)
+        energy += xsimd::hadd(sum[j]) * (std::abs(qb[j] - qa[j]) * inv_n);
+    }
+  } else {
+    // The positive part applies to the robot's total potential energy per step.
+    double prev = 0;
+    alignas(64) std::array<double, kLanes> v;
+    for (std::size_t k0 = 0; k0 <= n; k0 += kLanes) {
+      Batch total(0.0);
+      for (std::size_t arm = 0; arm < n_arms; ++arm) {
+        points(k0, a + arm * kArmJoints, b + arm * kArmJoints, q);
+        gravity_chain(sides[arm], q, f);
+        total = total + gravity_potential(f);
+      }
+      total.store_aligned(v.data());
+      for (std::size_t l = 0; l < kLanes && k0 + l <= n; ++l) {
+        if (k0 + l > 0) energy += std::max(0.0, v[l] - prev);
+        prev = v[l];
+      }
     }
   }
   return energy + p.epsilon * len;

@@ -71,7 +71,13 @@ struct ArmEnergyParams {
 /// arm i). The motion is cut into n = ceil(|b - a| / step) equal steps; Abs uses
 /// the trapezoid rule on |tau_j| per joint, MechanicalWork sums
 /// max(0, V(q_{k+1}) - V(q_k)). O(n * n_arms), thread-safe, no allocation.
+/// The points are evaluated a batch of consecutive k at a time (simd::Batch
+/// lanes, the batch sincos); agrees with arm_edge_energy_reference to rounding.
 double arm_edge_energy(const ArmSide* sides, std::size_t n_arms, const double* a, const double* b,
                        const ArmEnergyParams& p);
+/// The same, one point at a time through nao_arm_fk (libm's sin and cos): the
+/// scalar reference the batched kernel is tested against.
+double arm_edge_energy_reference(const ArmSide* sides, std::size_t n_arms, const double* a,
+                                 const double* b, const ArmEnergyParams& p);
 
 }  // namespace carrt::kernels
