@@ -186,42 +186,43 @@ double arm_edge_energy_reference(const ArmSide* sides, std::size_t n_arms, const
 
 namespace {
 
-/// What the energy needs of nao_arm_fk's chain, generic over T = double or
-/// simd::Batch (one configuration per lane): per joint the origin's and the
-/// axis's x and y, the centre of mass's x, y and z. Same products as
-/// nao_arm_fk (whose Eigen columns are col[c] here), so it agrees to rounding.
+/// nao_arm_fk's chain, generic over T = double or simd::Batch (one
+/// configuration per lane), for the rows [R0, R1) of every vector only: a
+/// rotation about a frame axis mixes two columns within each row, so the rows
+/// are independent, and the torques need x and y (rows 0, 1) only, the
+/// potential z (row 2) only. Same products as nao_arm_fk (whose Eigen columns
+/// are col[c] here), so it agrees to rounding.
 template <class T>
 struct GravityChain {
-  T origin[kArmJoints][2], axis[kArmJoints][2], com[kArmJoints][3];
+  T origin[kArmJoints][3], axis[kArmJoints][3], com[kArmJoints][3];
 };
 
-template <class T>
+template <int R0, int R1, class T>
 void gravity_chain(ArmSide side, const T* q, GravityChain<T>& f) {
   const double ys = side == ArmSide::Right ? 1.0 : -1.0;
   T col[3][3] = {{T(1.0), T(0.0), T(0.0)}, {T(0.0), T(1.0), T(0.0)}, {T(0.0), T(0.0), T(1.0)}};
   T p[3] = {T(0.0), T(0.0), T(0.0)};
   for (int j = 0; j < kArmJoints; ++j) {
     const T o0(kOrigin[j][0]), o1(ys * kOrigin[j][1]), o2(kOrigin[j][2]);
-    for (int r = 0; r < 3; ++r) p[r] = p[r] + (col[0][r] * o0 + col[1][r] * o1 + col[2][r] * o2);
+    for (int r = R0; r < R1; ++r) p[r] = p[r] + (col[0][r] * o0 + col[1][r] * o1 + col[2][r] * o2);
     T s(0.0), c(0.0);
     simd::sincos(q[j], s, c);
     const int u = (kAxis[j] + 1) % 3, v = (kAxis[j] + 2) % 3;
-    for (int r = 0; r < 3; ++r) {
+    for (int r = R0; r < R1; ++r) {
       const T cu = col[u][r], cv = col[v][r];
       col[u][r] = c * cu + s * cv;
       col[v][r] = c * cv - s * cu;
     }
     const T m0(kCom[j][0]), m1(ys * kCom[j][1]), m2(kCom[j][2]);
-    for (int r = 0; r < 2; ++r) {
+    for (int r = R0; r < R1; ++r) {
       f.origin[j][r] = p[r];
       f.axis[j][r] = col[kAxis[j]][r];
-    }
-    for (int r = 0; r < 3; ++r)
       f.com[j][r] = p[r] + (col[0][r] * m0 + col[1][r] * m1 + col[2][r] * m2);
+    }
   }
 }
 
-/// nao_arm_torques(const ArmFrames&) on a chain.
+/// nao_arm_torques(const ArmFrames&) on a chain of rows 0 and 1.
 template <class T>
 void gravity_torques(const GravityChain<T>& f, T* tau) {
   T mass(0.0), mx(0.0), my(0.0);
@@ -234,7 +235,7 @@ void gravity_torques(const GravityChain<T>& f, T* tau) {
   }
 }
 
-/// nao_arm_potential on a chain.
+/// nao_arm_potential on a chain of row 2.
 template <class T>
 T gravity_potential(const GravityChain<T>& f) {
   T v(0.0);
@@ -281,7 +282,7 @@ double arm_edge_energy(const ArmSide* sides, std::size_t n_arms, const double* a
             simd::select(k > last, Batch(0.0),
                          simd::select((k == Batch(0.0)) || (k == last), Batch(0.5), Batch(1.0)));
         points(k0, qa, qb, q);
-        gravity_chain(sides[arm], q, f);
+        gravity_chain<0, 2>(sides[arm], q, f);
         Batch tau[kArmJoints];
         gravity_torques(f, tau);
         for (int j = 0; j < kArmJoints; ++j) sum[j] = sum[j] + w * xsimd::abs(tau[j]);
@@ -297,7 +298,7 @@ double arm_edge_energy(const ArmSide* sides, std::size_t n_arms, const double* a
       Batch total(0.0);
       for (std::size_t arm = 0; arm < n_arms; ++arm) {
         points(k0, a + arm * kArmJoints, b + arm * kArmJoints, q);
-        gravity_chain(sides[arm], q, f);
+        gravity_chain<2, 3>(sides[arm], q, f);
         total = total + gravity_potential(f);
       }
       total.store_aligned(v.data());
