@@ -198,10 +198,13 @@ struct GravityChain {
 };
 
 template <int R0, int R1, class T>
-void gravity_chain(ArmSide side, const T* q, GravityChain<T>& f) {
+[[gnu::flatten]] void gravity_chain(ArmSide side, const T* q, GravityChain<T>& f) {
   const double ys = side == ArmSide::Right ? 1.0 : -1.0;
   T col[3][3] = {{T(1.0), T(0.0), T(0.0)}, {T(0.0), T(1.0), T(0.0)}, {T(0.0), T(0.0), T(1.0)}};
   T p[3] = {T(0.0), T(0.0), T(0.0)};
+  // Unrolled, the axes are constants, so col and p stay in registers; rolled,
+  // col[u] with u read from kAxis went through the stack.
+#pragma GCC unroll 5
   for (int j = 0; j < kArmJoints; ++j) {
     const T o0(kOrigin[j][0]), o1(ys * kOrigin[j][1]), o2(kOrigin[j][2]);
     for (int r = R0; r < R1; ++r) p[r] = p[r] + (col[0][r] * o0 + col[1][r] * o1 + col[2][r] * o2);
