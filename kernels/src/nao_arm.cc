@@ -41,6 +41,21 @@ Eigen::Vector3d apply(const Eigen::Vector3d col[3], const double v[3], double ys
   return col[0] * v[0] + col[1] * (ysign * v[1]) + col[2] * v[2];
 }
 
+/// A straight motion a -> b of n_arms arms cut into n = ceil(len / step) equal
+/// steps (at least one), as both energy kernels cut it.
+struct EdgeSteps {
+  double len;
+  std::size_t n;
+  double inv_n;
+};
+EdgeSteps edge_steps(std::size_t n_arms, const double* a, const double* b, double step) {
+  double len2 = 0;
+  for (std::size_t k = 0; k < n_arms * kArmJoints; ++k) len2 += (b[k] - a[k]) * (b[k] - a[k]);
+  const double len = std::sqrt(len2);
+  const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(len / step)));
+  return {len, n, 1.0 / static_cast<double>(n)};
+}
+
 }  // namespace
 
 ArmLimits nao_arm_limits(ArmSide side) {
@@ -134,13 +149,10 @@ double nao_arm_potential(ArmSide side, const double* q) {
 
 double arm_edge_energy_reference(const ArmSide* sides, std::size_t n_arms, const double* a,
                                  const double* b, const ArmEnergyParams& p) {
-  const std::size_t dim = n_arms * kArmJoints;
-  double len2 = 0;
-  for (std::size_t k = 0; k < dim; ++k) len2 += (b[k] - a[k]) * (b[k] - a[k]);
-  const double len = std::sqrt(len2);
-  if (len == 0) return 0.0;
-  const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(len / p.step)));
-  const double inv_n = 1.0 / static_cast<double>(n);
+  const EdgeSteps steps = edge_steps(n_arms, a, b, p.step);
+  if (steps.len == 0) return 0.0;
+  const double len = steps.len, inv_n = steps.inv_n;
+  const std::size_t n = steps.n;
   double energy = 0;
   double q[kArmJoints];
   for (std::size_t arm = 0; arm < n_arms; ++arm) {
@@ -252,13 +264,10 @@ double arm_edge_energy(const ArmSide* sides, std::size_t n_arms, const double* a
                        const ArmEnergyParams& p) {
   using simd::Batch;
   constexpr std::size_t kLanes = simd::kLanes;
-  const std::size_t dim = n_arms * kArmJoints;
-  double len2 = 0;
-  for (std::size_t k = 0; k < dim; ++k) len2 += (b[k] - a[k]) * (b[k] - a[k]);
-  const double len = std::sqrt(len2);
-  if (len == 0) return 0.0;
-  const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(len / p.step)));
-  const double inv_n = 1.0 / static_cast<double>(n);
+  const EdgeSteps steps = edge_steps(n_arms, a, b, p.step);
+  if (steps.len == 0) return 0.0;
+  const double len = steps.len, inv_n = steps.inv_n;
+  const std::size_t n = steps.n;
   // Points k = 0..n of the motion, a batch of consecutive k at a time; lanes
   // past n run on beyond b (finite angles) and are weighed by zero or not read.
   alignas(64) std::array<double, kLanes> lane_k;
