@@ -217,8 +217,8 @@ TEST(ArmEnergy, ConvergesWithTheIntegrationStep) {
 
 // The batched kernel (a batch of consecutive integration points per call, the
 // batch sincos) against the scalar reference (one point at a time through
-// nao_arm_fk): both models, one and two arms, steps from 1 point to ~150, so
-// every count of points left over in the last batch comes up.
+// nao_arm_fk): both models, one and two arms, edges of 2 to 292 points, whose
+// counts leave every remainder modulo 8 lanes (and 4, and 2) for the last batch.
 TEST(ArmEnergy, BatchedKernelMatchesTheScalarReference) {
   kernels::Rng rng(31);
   const ArmSide sides[2] = {ArmSide::Right, ArmSide::Left};
