@@ -56,6 +56,42 @@ EdgeSteps edge_steps(std::size_t n_arms, const double* a, const double* b, doubl
   return {len, n, 1.0 / static_cast<double>(n)};
 }
 
+/// to = p + col * (v[0], ys v[1], v[2]) in the rows [R0, R1), col[c][r] being
+/// row r of column c of the rotation (nao_arm_fk's Eigen columns). to may be p.
+template <int R0, int R1, class T>
+void offset(const T* p, const T (*col)[3], const double* v, double ys, T* to) {
+  const T v0(v[0]), v1(ys * v[1]), v2(v[2]);
+  for (int r = R0; r < R1; ++r) to[r] = p[r] + (col[0][r] * v0 + col[1][r] * v1 + col[2][r] * v2);
+}
+
+/// nao_arm_fk's chain, generic over T = double or simd::Batch (one
+/// configuration per lane), for the rows [R0, R1) of every vector only: a
+/// rotation about a frame axis mixes two columns within each row, so the rows
+/// are independent. Calls at_joint(j, p, col, ys) after joint j's translation
+/// and rotation (p its origin). Same products as nao_arm_fk, so it agrees to
+/// rounding.
+template <int R0, int R1, class T, class AtJoint>
+void walk_chain(ArmSide side, const T* q, AtJoint&& at_joint) {
+  const double ys = side == ArmSide::Right ? 1.0 : -1.0;
+  T col[3][3] = {{T(1.0), T(0.0), T(0.0)}, {T(0.0), T(1.0), T(0.0)}, {T(0.0), T(0.0), T(1.0)}};
+  T p[3] = {T(0.0), T(0.0), T(0.0)};
+  // Unrolled, the axes are constants, so col and p stay in registers; rolled,
+  // col[u] with u read from kAxis went through the stack.
+#pragma GCC unroll 5
+  for (int j = 0; j < kArmJoints; ++j) {
+    offset<R0, R1>(p, col, kOrigin[j], ys, p);
+    T s(0.0), c(0.0);
+    simd::sincos(q[j], s, c);
+    const int u = (kAxis[j] + 1) % 3, v = (kAxis[j] + 2) % 3;
+    for (int r = R0; r < R1; ++r) {
+      const T cu = col[u][r], cv = col[v][r];
+      col[u][r] = c * cu + s * cv;
+      col[v][r] = c * cv - s * cu;
+    }
+    at_joint(j, static_cast<const T*>(p), static_cast<const T(*)[3]>(col), ys);
+  }
+}
+
 }  // namespace
 
 ArmLimits nao_arm_limits(ArmSide side) {
@@ -91,31 +127,12 @@ ArmFrames nao_arm_fk(ArmSide side, const double* q) {
 
 template <class T>
 ArmPoints<T> nao_arm_points(ArmSide side, const T* q) {
-  const double ys = side == ArmSide::Right ? 1.0 : -1.0;
-  // col[c][r]: row r of column c of the rotation, as in nao_arm_fk.
-  T col[3][3] = {{T(1.0), T(0.0), T(0.0)}, {T(0.0), T(1.0), T(0.0)}, {T(0.0), T(0.0), T(1.0)}};
-  T p[3] = {T(0.0), T(0.0), T(0.0)};
   ArmPoints<T> out;
-  auto advance = [&](const double v[3], T* to) {
-    const T v0(v[0]), v1(ys * v[1]), v2(v[2]);
-    for (int r = 0; r < 3; ++r) to[r] = p[r] + (col[0][r] * v0 + col[1][r] * v1 + col[2][r] * v2);
-  };
-  for (int j = 0; j < kArmJoints; ++j) {
-    advance(kOrigin[j], p);
-    if (j == 0)
-      for (int r = 0; r < 3; ++r) out.shoulder[r] = p[r];
-    if (j == 2)
-      for (int r = 0; r < 3; ++r) out.elbow[r] = p[r];
-    T s(0.0), c(0.0);
-    simd::sincos(q[j], s, c);
-    const int u = (kAxis[j] + 1) % 3, v = (kAxis[j] + 2) % 3;
-    for (int r = 0; r < 3; ++r) {
-      const T cu = col[u][r], cv = col[v][r];
-      col[u][r] = c * cu + s * cv;
-      col[v][r] = c * cv - s * cu;
-    }
-  }
-  advance(kHand, out.tip);
+  walk_chain<0, 3>(side, q, [&](int j, const T* p, const T(*col)[3], double ys) {
+    if (j == 0) std::copy(p, p + 3, out.shoulder);
+    if (j == 2) std::copy(p, p + 3, out.elbow);
+    if (j == kArmJoints - 1) offset<0, 3>(p, col, kHand, ys, out.tip);
+  });
   return out;
 }
 
@@ -198,12 +215,8 @@ double arm_edge_energy_reference(const ArmSide* sides, std::size_t n_arms, const
 
 namespace {
 
-/// nao_arm_fk's chain, generic over T = double or simd::Batch (one
-/// configuration per lane), for the rows [R0, R1) of every vector only: a
-/// rotation about a frame axis mixes two columns within each row, so the rows
-/// are independent, and the torques need x and y (rows 0, 1) only, the
-/// potential z (row 2) only. Same products as nao_arm_fk (whose Eigen columns
-/// are col[c] here), so it agrees to rounding.
+/// What the gravity terms read of the chain (walk_chain), in the rows [R0, R1)
+/// only: the torques need x and y (rows 0, 1), the potential z (row 2).
 template <class T>
 struct GravityChain {
   T origin[kArmJoints][3], axis[kArmJoints][3], com[kArmJoints][3];
@@ -211,30 +224,13 @@ struct GravityChain {
 
 template <int R0, int R1, class T>
 [[gnu::flatten]] void gravity_chain(ArmSide side, const T* q, GravityChain<T>& f) {
-  const double ys = side == ArmSide::Right ? 1.0 : -1.0;
-  T col[3][3] = {{T(1.0), T(0.0), T(0.0)}, {T(0.0), T(1.0), T(0.0)}, {T(0.0), T(0.0), T(1.0)}};
-  T p[3] = {T(0.0), T(0.0), T(0.0)};
-  // Unrolled, the axes are constants, so col and p stay in registers; rolled,
-  // col[u] with u read from kAxis went through the stack.
-#pragma GCC unroll 5
-  for (int j = 0; j < kArmJoints; ++j) {
-    const T o0(kOrigin[j][0]), o1(ys * kOrigin[j][1]), o2(kOrigin[j][2]);
-    for (int r = R0; r < R1; ++r) p[r] = p[r] + (col[0][r] * o0 + col[1][r] * o1 + col[2][r] * o2);
-    T s(0.0), c(0.0);
-    simd::sincos(q[j], s, c);
-    const int u = (kAxis[j] + 1) % 3, v = (kAxis[j] + 2) % 3;
-    for (int r = R0; r < R1; ++r) {
-      const T cu = col[u][r], cv = col[v][r];
-      col[u][r] = c * cu + s * cv;
-      col[v][r] = c * cv - s * cu;
-    }
-    const T m0(kCom[j][0]), m1(ys * kCom[j][1]), m2(kCom[j][2]);
+  walk_chain<R0, R1>(side, q, [&](int j, const T* p, const T(*col)[3], double ys) {
     for (int r = R0; r < R1; ++r) {
       f.origin[j][r] = p[r];
       f.axis[j][r] = col[kAxis[j]][r];
-      f.com[j][r] = p[r] + (col[0][r] * m0 + col[1][r] * m1 + col[2][r] * m2);
     }
-  }
+    offset<R0, R1>(p, col, kCom[j], ys, f.com[j]);
+  });
 }
 
 /// nao_arm_torques(const ArmFrames&) on a chain of rows 0 and 1.
