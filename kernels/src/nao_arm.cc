@@ -270,8 +270,8 @@ double arm_edge_energy(const ArmSide* sides, std::size_t n_arms, const double* a
   for (std::size_t l = 0; l < kLanes; ++l) lane_k[l] = static_cast<double>(l);
   const Batch lanes = Batch::load_aligned(lane_k.data());
   const Batch last(static_cast<double>(n));
-  auto points = [&](std::size_t k0, const double* qa, const double* qb, Batch* q) {
-    const Batch t = (lanes + Batch(static_cast<double>(k0))) * Batch(inv_n);
+  auto points = [&](const Batch& k, const double* qa, const double* qb, Batch* q) {
+    const Batch t = k * Batch(inv_n);
     for (int j = 0; j < kArmJoints; ++j) q[j] = Batch(qa[j]) + t * Batch(qb[j] - qa[j]);
   };
   double energy = 0;
@@ -289,7 +289,7 @@ double arm_edge_energy(const ArmSide* sides, std::size_t n_arms, const double* a
         const Batch w =
             simd::select(k > last, Batch(0.0),
                          simd::select((k == Batch(0.0)) || (k == last), Batch(0.5), Batch(1.0)));
-        points(k0, qa, qb, q);
+        points(k, qa, qb, q);
         gravity_chain<0, 2>(sides[arm], q, f);
         Batch tau[kArmJoints];
         gravity_torques(f, tau);
@@ -303,9 +303,10 @@ double arm_edge_energy(const ArmSide* sides, std::size_t n_arms, const double* a
     double prev = 0;
     alignas(64) std::array<double, kLanes> v;
     for (std::size_t k0 = 0; k0 <= n; k0 += kLanes) {
+      const Batch k = lanes + Batch(static_cast<double>(k0));
       Batch total(0.0);
       for (std::size_t arm = 0; arm < n_arms; ++arm) {
-        points(k0, a + arm * kArmJoints, b + arm * kArmJoints, q);
+        points(k, a + arm * kArmJoints, b + arm * kArmJoints, q);
         gravity_chain<2, 3>(sides[arm], q, f);
         total = total + gravity_potential(f);
       }
