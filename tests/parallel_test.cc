@@ -108,7 +108,7 @@ INSTANTIATE_TEST_SUITE_P(AllPlanners, ParallelGrowth,
 TEST(ParallelLookAhead, IsUsedOrDiscardedWithoutChangingTheTrees) {
   const auto s = load_scenario(std::string(CARRT_SCENARIO_DIR) + "/shared/p1o-s1.json");
   const auto w = load_scenario(std::string(CARRT_SCENARIO_DIR) + "/p2-s3.json");
-  std::uint64_t used = 0, discarded = 0;
+  std::uint64_t used = 0, discarded = 0, shared = 0;
   auto run = [&](const auto& problem, PlannerKind kind) {
     Planner one(problem, kind, iterations(400, 1, 1));
     const PlanResult r1 = one.solve();
@@ -124,6 +124,8 @@ TEST(ParallelLookAhead, IsUsedOrDiscardedWithoutChangingTheTrees) {
       EXPECT_LE(r2.stats.look_ahead_used, r2.stats.ce_extensions);
       used += r2.stats.look_ahead_used;
       discarded += r2.stats.look_ahead_discarded;
+      EXPECT_EQ(r1.stats.commit_shared, 0u);
+      shared += r2.stats.commit_shared;
       if (profile) {  // a discarded look-ahead's time is not counted as CE work
         EXPECT_EQ(r2.profile.phases[static_cast<std::size_t>(Phase::CeExtend)].calls,
                   r2.stats.ce_extensions);
@@ -136,6 +138,9 @@ TEST(ParallelLookAhead, IsUsedOrDiscardedWithoutChangingTheTrees) {
   }
   EXPECT_GT(used, 0u);
   EXPECT_GT(discarded, 0u);
+  // The commit split some fragment points' edge costs with the helper (P1's
+  // symmetric costs: all of a point's edges in one call), and the trees held.
+  EXPECT_GT(shared, 0u);
 }
 
 // Same seed: the same path for 1, 2 and 3 workers (3 oversubscribes this

@@ -15,6 +15,7 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -244,6 +245,10 @@ class Planner {
   // Deferring KD block builds near the deadline: a build of the whole index
   // takes about this long per indexed vertex (nanoflann, 2-D, measured with margin).
   static constexpr double kMergeSecondsPerVertex = 2e-7;
+  // A warm helper's longest spin: longer than a round's commit or a fragment's
+  // insertion on P1 (docs/performance.md), short enough not to hold a core through
+  // a long serial stretch.
+  static constexpr auto kWarmSpin = std::chrono::microseconds(1000);
 
   struct Candidate {
     std::uint32_t v;    // the vertex, or kNoVertex for a speculative point not yet inserted
@@ -484,16 +489,19 @@ class Planner {
     cost_changed_.resize(frozen_size_, 0);
     const std::uint64_t first = stats_.iterations, replayed = stats_replayed_;
     const auto t_begin = Clock::now();
-    {
-      tsan::ForkJoin region;  // TBB's fork/join, told to ThreadSanitizer (no-op otherwise)
-      const auto part = region.body([&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) speculate(specs_[i], first + i, i == 0);
-      });
-      arena_.execute([&] {
+    cool_helpers();
+    arena_.execute([&] {
+      {
+        tsan::ForkJoin region;  // TBB's fork/join, told to ThreadSanitizer (no-op otherwise)
+        const auto part = region.body([&](const auto& r) {
+          for (std::size_t i = r.begin(); i != r.end(); ++i)
+            speculate(specs_[i], first + i, i == 0);
+        });
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), part,
                           tbb::simple_partitioner());
-      });
-    }
+      }
+      warm_helpers();  // through the commit
+    });
     const auto t_commit = Clock::now();
     round_first_ = first;
     round_size_ = n;
@@ -840,6 +848,7 @@ class Planner {
     L.rng = nx.rng;
     L.stop.store(false, std::memory_order_relaxed);
     L.region.emplace();
+    cool_helpers();
     arena_.execute([&] { L.tasks.run(L.region->body([this] { run_look_ahead(); })); });
   }
 
@@ -878,8 +887,11 @@ class Planner {
   void wait_look_ahead() {
     if (!late_ || !late_->running) return;
     LateCe& L = *late_;
-    arena_.execute([&] { L.tasks.wait(); });
-    L.region.reset();  // the join edge, for ThreadSanitizer
+    arena_.execute([&] {
+      L.tasks.wait();
+      L.region.reset();  // the join edge, for ThreadSanitizer
+      warm_helpers();
+    });
     L.running = false;
   }
 
@@ -894,6 +906,72 @@ class Planner {
     ++look_ahead_discarded_;
     if (workers_[L.slot].enabled()) workers_[L.slot].profile.discard(L.spent);
   }
+
+  // ---- Warm helpers -------------------------------------------------------------
+  // Between two forks the solving thread runs serial work (a round's commit, a
+  // fragment's insertion) of tens to hundreds of microseconds: long enough for an
+  // idle oneTBB worker to go to sleep, and waking it cost 13-60 us at the next fork
+  // (docs/performance.md). So each of the solving thread's joins posts one
+  // spinning task per helper worker, which keeps the worker in the arena until the
+  // solving thread's next fork (cool_helpers) or for at most kWarmSpin. Spinners
+  // read only warm_epoch_ and their own captures; results do not change.
+
+  /// Inside arena_.execute, after a parallel step of a parallel solve has joined
+  /// (the spinners' tasks may reuse its tasks' memory). Solving thread only.
+  void warm_helpers() {
+    if (!warming_ || std::this_thread::get_id() != solving_thread_) return;
+    const auto epoch = warm_epoch_.load(std::memory_order_relaxed);
+    if (!warm_region_) warm_region_.emplace();
+    for (std::size_t k = 1; k < workers_.size(); ++k)
+      warm_tasks_->run(warm_region_->body([this, epoch, solving = solving_thread_] {
+        // The solving thread may take a spinner while it waits in the arena.
+        if (std::this_thread::get_id() == solving) return;
+        const auto until = Clock::now() + kWarmSpin;
+        for (unsigned k2 = 1; warm_epoch_.load(std::memory_order_acquire) == epoch; ++k2) {
+          kernels::simd::spin_pause();
+          if (k2 % 64 == 0 && Clock::now() > until) return;
+        }
+      }));
+  }
+  /// Before the solving thread's next fork: the spinners end, so the workers
+  /// take its tasks. Under ThreadSanitizer it also waits for them: oneTBB hands
+  /// a finished task's memory to the next task without a sign TSan can see, and
+  /// every other task the planner runs is joined before the solving thread goes
+  /// on. Without it, nothing waits (a spinner touches no planner data).
+  void cool_helpers() {
+    if (!warming_ || std::this_thread::get_id() != solving_thread_) return;
+    warm_epoch_.fetch_add(1, std::memory_order_release);
+#ifdef CARRT_TSAN_ANNOTATE
+    join_helpers();
+#endif
+  }
+  void join_helpers() {
+    if (!warm_region_) return;
+    arena_.execute([&] { warm_tasks_->wait(); });
+    warm_region_.reset();  // the join edge, for ThreadSanitizer
+  }
+  /// A parallel growth loop's warm helpers: none outlives it (also when it throws).
+  struct WarmHelpers {
+    Planner& p;
+    explicit WarmHelpers(Planner& planner) : p(planner) {
+      if (!p.parallel_) return;
+      p.solving_thread_ = std::this_thread::get_id();
+      if (!p.warm_tasks_) p.warm_tasks_ = std::make_unique<tbb::task_group>();
+      p.warming_ = true;
+    }
+    WarmHelpers(const WarmHelpers&) = delete;
+    WarmHelpers& operator=(const WarmHelpers&) = delete;
+    ~WarmHelpers() {
+      if (!p.warming_) return;
+      p.cool_helpers();
+      p.warming_ = false;
+      try {
+        p.join_helpers();
+      } catch (...) {  // a spinner throws nothing; wait() itself may (bad_alloc)
+        p.warm_region_.reset();
+      }
+    }
+  };
 
   /// Ends a round's commit with no look-ahead running (also when a commit throws).
   struct LookAheadJoin {
@@ -1128,7 +1206,10 @@ class Planner {
         auto& from_pos = c.s.from_pos;
         from_pos.resize(unknown.size());
         for (std::size_t k = 0; k < unknown.size(); ++k) from_pos[k] = cand[unknown[k]].p;
-        problem_.objective.motion_costs_to(from_pos.data(), unknown.size(), x_new, edges.data());
+        share_in_commit(c, unknown.size(), [&](std::size_t lo, std::size_t hi) {
+          problem_.objective.motion_costs_to(from_pos.data() + lo, hi - lo, x_new,
+                                             edges.data() + lo);
+        });
       } else {
         for (std::size_t k = 0; k < unknown.size(); ++k)
           edges[k] = edge_cost(*cand[unknown[k]].p, x_new);
@@ -1139,6 +1220,42 @@ class Planner {
     return first_free_by_total(cand, c.s.order, kPicksBeforeSort,
                                [&](std::size_t i) { return collision_free(c, *cand[i].p, x_new); });
   }
+  /// f(lo, hi) over [0, n), in two halves on the solving thread and a helper when
+  /// this is a parallel solve's commit, n is large enough and no look-ahead holds
+  /// the helper: a fragment's insertion is serial, and its helper would only spin
+  /// (warm_helpers). Results as for f(0, n) whenever each item is a pure function
+  /// of its own inputs (edge costs are, one segment per SIMD lane).
+  template <class F>
+  void share_in_commit(const Ctx& c, std::size_t n, F&& f) {
+    const bool share =
+        warming_ && &c.s == &scratch_ && n >= kShareItems && !(late_ && late_->running);
+    if (!share) {
+      f(std::size_t{0}, n);
+      return;
+    }
+    ++stats_shared_;
+    constexpr std::size_t lanes = kernels::simd::kLanes;
+    const std::size_t half = (n / 2 + lanes - 1) / lanes * lanes;  // whole batches first
+    cool_helpers();
+    arena_.execute([&] {
+      {
+        tsan::ForkJoin region;
+        const auto part = region.body([&](const auto& r) {
+          for (std::size_t k = r.begin(); k != r.end(); ++k)
+            k == 0 ? f(std::size_t{0}, half) : f(half, n);
+        });
+        tbb::this_task_arena::isolate([&] {
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, 2, 1), part,
+                            tbb::simple_partitioner());
+        });
+      }
+      warm_helpers();
+    });
+  }
+  /// Below this many items a fork costs more than half the work saves (P1 edge
+  /// costs: about 0.4 us each; a fork and join with a warm helper, 1-2 us).
+  static constexpr std::size_t kShareItems = 24;
+
   /// Minima picked before Choose_Parent sorts its candidates (first_free_by_total).
   /// carrt-w, seed 1, 3 000 iterations: the first pick was free for 98 % of the
   /// insertion points on shared p1o-s1 and p1o-s2 and 93 % on the 10-D p3-s2-2arm;
@@ -1498,26 +1615,29 @@ class Planner {
       }
       return true;
     }
-    {
-      tsan::ForkJoin region;  // TBB's fork/join, told to ThreadSanitizer (no-op otherwise)
-      const auto part = region.body([&](const auto& r) {
-        const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
-        note_slot(slot);
-        block_event(slot, 'B');
-        for (std::size_t b = r.begin(); b != r.end(); ++b) {
-          if (late.load(std::memory_order_relaxed) || ce_stopped(c)) {
-            late.store(true, std::memory_order_relaxed);
-            break;
-          }
-          run(b);
+    const auto body = [&](const auto& r) {
+      const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
+      note_slot(slot);
+      block_event(slot, 'B');
+      for (std::size_t b = r.begin(); b != r.end(); ++b) {
+        if (late.load(std::memory_order_relaxed) || ce_stopped(c)) {
+          late.store(true, std::memory_order_relaxed);
+          break;
         }
-        block_event(slot, 'E');
-      });
-      arena_.execute([&] {
+        run(b);
+      }
+      block_event(slot, 'E');
+    };
+    cool_helpers();
+    arena_.execute([&] {
+      {
+        tsan::ForkJoin region;  // TBB's fork/join, told to ThreadSanitizer (no-op otherwise)
+        const auto part = region.body(body);
         tbb::this_task_arena::isolate(
             [&] { tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), part); });
-      });
-    }
+      }
+      warm_helpers();  // joined first: the spinners' tasks may reuse the blocks' memory
+    });
     return !late.load();
   }
   /// Marks an arena slot as having run planner work (stats.threads_used). Read
@@ -1673,6 +1793,7 @@ class Planner {
   /// The growth loop, until the iteration limit, deadline_ or cancel(); with
   /// `until_solved`, also once a goal path exists.
   void grow(bool until_solved) {
+    const WarmHelpers warm(*this);
     while (stats_.iterations < s_.max_iterations && !out_of_time() &&
            !(until_solved && best_goal_ != kNoVertex)) {
       if (parallel_) {
@@ -1735,6 +1856,7 @@ class Planner {
     r.stats.vertices_te = tree_.size();
     r.stats.vertices_t = vertices_t_;
     r.stats.speculations_replayed = stats_replayed_;
+    r.stats.commit_shared = stats_shared_;
     r.stats.look_ahead_used = look_ahead_used_;
     r.stats.look_ahead_discarded = look_ahead_discarded_;
     r.stats.rewire_only_iterations = stats_rewire_only_;
@@ -1802,7 +1924,7 @@ class Planner {
   std::vector<Checkpoint> checkpoints_;
   std::size_t next_checkpoint_ = 0;
   SolveStats stats_;
-  std::uint64_t stats_replayed_ = 0, stats_rewire_only_ = 0;
+  std::uint64_t stats_replayed_ = 0, stats_rewire_only_ = 0, stats_shared_ = 0;
   Clock::time_point t0_{}, deadline_{};
   std::atomic<bool> cancel_{false};
   Scratch scratch_;                      // the commit's (and the sequential solve's)
@@ -1831,6 +1953,13 @@ class Planner {
   std::unique_ptr<LateCe> late_;            // the look-ahead CE_Extend (threads > 1)
   std::uint64_t look_ahead_used_ = 0, look_ahead_discarded_ = 0;
   std::vector<Profile> owed_;  // by worker: discarded speculations' work, not yet subtracted
+  // Warm helpers: spinners between forks (warm_helpers); written by the solving thread,
+  // spinners read warm_epoch_ only.
+  std::atomic<std::uint64_t> warm_epoch_{0};
+  bool warming_ = false;                         // a parallel grow() runs
+  std::optional<tsan::ForkJoin> warm_region_;    // spinners posted and not yet joined
+  std::unique_ptr<tbb::task_group> warm_tasks_;  // its destructor may throw: not a plain member
+  std::thread::id solving_thread_;
 };
 
 }  // namespace carrt

@@ -35,6 +35,9 @@ struct SolveStats {
   // whose outcome the next sample used, and those it did not (another nearest vertex).
   std::uint64_t look_ahead_used = 0;
   std::uint64_t look_ahead_discarded = 0;
+  // Parallel growth: insertion points whose edge costs the commit computed in two
+  // halves, one on a helper (docs/parallel.md, "Warm helpers").
+  std::uint64_t commit_shared = 0;
   // Threads that grew the trees (1 for a sequential solve). Parallel growth: the
   // planner's task-arena slots that ran any of its work, fewer than `threads`
   // when the task runtime had no worker to spare (docs/parallel.md, "Calling

@@ -20,6 +20,16 @@ inline constexpr std::size_t kLanes = Batch::size;
 /// (docs/performance.md), so such kernels fall back to their scalar form there.
 inline constexpr bool kGathersPay = kLanes >= 4;
 
+/// One step of a spin-wait: tells the core (and a hyperthread sibling) the loop
+/// only polls memory.
+inline void spin_pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+
 // ---- scalar overloads ----
 inline double select(bool m, double a, double b) { return m ? a : b; }
 inline double vmin(double a, double b) { return a < b ? a : b; }
