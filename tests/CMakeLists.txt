@@ -60,6 +60,17 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/param_study_test.py
                    --carrt $<TARGET_FILE:carrt> --source-dir ${PROJECT_SOURCE_DIR}
                    --work-dir ${CMAKE_CURRENT_BINARY_DIR}/param_study)
+  # tools/speedup_ab.py on one case, the CLI against itself: iteration-bounded
+  # throughout, so it checks the table and that one- and two-thread solves agree,
+  # never a time.
+  add_test(NAME speedup_ab_py
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/speedup_ab.py
+                   --old $<TARGET_FILE:carrt> --new $<TARGET_FILE:carrt>
+                   --scenarios ${PROJECT_SOURCE_DIR}/scenarios/shared/p1-s2.json
+                   --ref ${PROJECT_SOURCE_DIR}/scenarios/shared/README.md
+                   --seeds 1 --reps 1 --search-iterations 300 --pin-core -1)
+  set_tests_properties(speedup_ab_py PROPERTIES
+                       PASS_REGULAR_EXPRESSION "median over scenarios: old [0-9.]+x, new [0-9.]+x")
 endif()
 
 # The sources follow the root .clang-format. Only with the clang-format of

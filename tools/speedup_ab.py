@@ -20,7 +20,7 @@ changes do (docs/performance.md). This script takes the noise out of the compari
    per scenario, then each scenario's ratio to old on one thread; the last line is
    the median of those ratios over the scenarios, for old and new.
 3. Every solve's cost must equal the first one's of its case (the same trees);
-   a difference stops the run.
+   a difference stops the run (exit status 1).
 
 c_ref as in tools/speedup.py: the README table next to the scenarios, else
 `carrt reference`. Seeds that never reach the gap in the budget are left out.
@@ -60,6 +60,8 @@ def main():
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--gap", type=float, default=0.05)
     ap.add_argument("--budget", type=float, default=0.5, help="seconds of the one-thread solve that finds the iteration")
+    ap.add_argument("--search-iterations", type=int, default=0,
+                    help="bound that solve by iterations instead of --budget (deterministic; for tests)")
     ap.add_argument("--pin-core", type=int, default=1, help="core for the one-thread solves (-1: none)")
     a = ap.parse_args()
     table = ref_table(a.ref)
@@ -72,10 +74,11 @@ def main():
         for scenario in a.scenarios:
             name, ref = c_ref(a.old, scenario, table, ref_dir)
             for seed in range(1, a.seeds + 1):
-                d = solve(a.old, scenario, a.planner, seed, 1, out, budget=a.budget, pin=pin)
+                d = solve(a.old, scenario, a.planner, seed, 1, out, budget=a.budget, pin=pin,
+                          iterations=a.search_iterations or None)
                 it = next((e["iterations"] for e in d.get("trace", []) if e["cost"] <= (1 + a.gap) * ref), None)
                 if it is None:
-                    print(f"{scenario} seed {seed}: not within {a.gap:.0%} of c_ref in {a.budget} s; left out",
+                    print(f"{scenario} seed {seed}: not within {a.gap:.0%} of c_ref in the search solve; left out",
                           file=sys.stderr)
                     continue
                 times = collections.defaultdict(list)
