@@ -911,27 +911,37 @@ class Planner {
   // Between two forks the solving thread runs serial work (a round's commit, a
   // fragment's insertion) of tens to hundreds of microseconds: long enough for an
   // idle oneTBB worker to go to sleep, and waking it cost 13-60 us at the next fork
-  // (docs/performance.md). So each of the solving thread's joins posts one
-  // spinning task per helper worker, which keeps the worker in the arena until the
-  // solving thread's next fork (cool_helpers) or for at most kWarmSpin. Spinners
-  // read only warm_epoch_ and their own captures; results do not change.
+  // (docs/performance.md). So each of the solving thread's joins opens a warm
+  // period, which its next fork (cool_helpers) closes, and posts spinning tasks:
+  // one per helper, less those posted and not yet started. A spinner that starts
+  // inside a warm period keeps its worker in the arena until the period closes
+  // or for at most kWarmSpin; one that starts outside returns. So spinners never
+  // pile up when no helper comes (a busy host, solve() on a oneTBB worker).
+  // Spinners read only the atomics below and their own captures; results do not
+  // change.
 
   /// Inside arena_.execute, after a parallel step of a parallel solve has joined
   /// (the spinners' tasks may reuse its tasks' memory). Solving thread only.
   void warm_helpers() {
     if (!warming_ || std::this_thread::get_id() != solving_thread_) return;
-    const auto epoch = warm_epoch_.load(std::memory_order_relaxed);
+    warm_open_.store(warm_epoch_.load(std::memory_order_relaxed), std::memory_order_release);
     if (!warm_region_) warm_region_.emplace();
-    for (std::size_t k = 1; k < workers_.size(); ++k)
-      warm_tasks_->run(warm_region_->body([this, epoch, solving = solving_thread_] {
+    for (std::size_t k = warm_queued_.load(std::memory_order_acquire) + 1; k < workers_.size();
+         ++k) {
+      warm_queued_.fetch_add(1, std::memory_order_relaxed);
+      warm_tasks_->run(warm_region_->body([this, solving = solving_thread_] {
+        warm_queued_.fetch_sub(1, std::memory_order_release);
         // The solving thread may take a spinner while it waits in the arena.
         if (std::this_thread::get_id() == solving) return;
+        const auto epoch = warm_epoch_.load(std::memory_order_acquire);
+        if (warm_open_.load(std::memory_order_acquire) != epoch) return;  // no warm period
         const auto until = Clock::now() + kWarmSpin;
         for (unsigned k2 = 1; warm_epoch_.load(std::memory_order_acquire) == epoch; ++k2) {
           kernels::simd::spin_pause();
           if (k2 % 64 == 0 && Clock::now() > until) return;
         }
       }));
+    }
   }
   /// Before the solving thread's next fork: the spinners end, so the workers
   /// take its tasks. Under ThreadSanitizer it also waits for them: oneTBB hands
@@ -1953,9 +1963,11 @@ class Planner {
   std::unique_ptr<LateCe> late_;            // the look-ahead CE_Extend (threads > 1)
   std::uint64_t look_ahead_used_ = 0, look_ahead_discarded_ = 0;
   std::vector<Profile> owed_;  // by worker: discarded speculations' work, not yet subtracted
-  // Warm helpers: spinners between forks (warm_helpers); written by the solving thread,
-  // spinners read warm_epoch_ only.
-  std::atomic<std::uint64_t> warm_epoch_{0};
+  // Warm helpers (warm_helpers): the atomics are the spinners' only shared state;
+  // the rest is the solving thread's.
+  std::atomic<std::uint64_t> warm_epoch_{0};     // bumped by every fork (cool_helpers)
+  std::atomic<std::uint64_t> warm_open_{~0ULL};  // the epoch of the open warm period
+  std::atomic<std::size_t> warm_queued_{0};      // spinners posted and not yet started
   bool warming_ = false;                         // a parallel grow() runs
   std::optional<tsan::ForkJoin> warm_region_;    // spinners posted and not yet joined
   std::unique_ptr<tbb::task_group> warm_tasks_;  // its destructor may throw: not a plain member
