@@ -245,9 +245,9 @@ class Planner {
   // Deferring KD block builds near the deadline: a build of the whole index
   // takes about this long per indexed vertex (nanoflann, 2-D, measured with margin).
   static constexpr double kMergeSecondsPerVertex = 2e-7;
-  // A warm helper's longest spin: longer than a round's commit or a fragment's
-  // insertion on P1 (docs/performance.md), short enough not to hold a core through
-  // a long serial stretch.
+  // A warm helper's longest spin: several times a fragment's insertion on P1
+  // (~0.2 ms, docs/parallel.md), short enough not to hold a core through a long
+  // serial stretch.
   static constexpr auto kWarmSpin = std::chrono::microseconds(1000);
 
   struct Candidate {
@@ -489,19 +489,15 @@ class Planner {
     cost_changed_.resize(frozen_size_, 0);
     const std::uint64_t first = stats_.iterations, replayed = stats_replayed_;
     const auto t_begin = Clock::now();
-    cool_helpers();
-    arena_.execute([&] {
-      {
-        tsan::ForkJoin region;  // TBB's fork/join, told to ThreadSanitizer (no-op otherwise)
-        const auto part = region.body([&](const auto& r) {
+    parallel_region(
+        [&](const auto& r) {
           for (std::size_t i = r.begin(); i != r.end(); ++i)
             speculate(specs_[i], first + i, i == 0);
+        },
+        [&](const auto& part) {
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), part,
+                            tbb::simple_partitioner());
         });
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), part,
-                          tbb::simple_partitioner());
-      }
-      warm_helpers();  // through the commit
-    });
     const auto t_commit = Clock::now();
     round_first_ = first;
     round_size_ = n;
@@ -943,6 +939,21 @@ class Planner {
       }));
     }
   }
+  /// One parallel loop in the arena: run(part) runs it over part, the loop body
+  /// `body` handed through a tsan::ForkJoin. The helpers are cooled before the
+  /// fork and warmed after the region's join (the spinners' tasks may reuse the
+  /// region's task memory). From the solving thread or, nested, from a worker.
+  template <class Body, class Run>
+  void parallel_region(const Body& body, const Run& run) {
+    cool_helpers();
+    arena_.execute([&] {
+      {
+        tsan::ForkJoin region;  // TBB's fork/join, told to ThreadSanitizer (no-op otherwise)
+        run(region.body(body));
+      }
+      warm_helpers();  // the commit or the next serial stretch follows
+    });
+  }
   /// Before the solving thread's next fork: the spinners end, so the workers
   /// take its tasks. Under ThreadSanitizer it also waits for them: oneTBB hands
   /// a finished task's memory to the next task without a sign TSan can see, and
@@ -1246,24 +1257,21 @@ class Planner {
     ++stats_shared_;
     constexpr std::size_t lanes = kernels::simd::kLanes;
     const std::size_t half = (n / 2 + lanes - 1) / lanes * lanes;  // whole batches first
-    cool_helpers();
-    arena_.execute([&] {
-      {
-        tsan::ForkJoin region;
-        const auto part = region.body([&](const auto& r) {
+    parallel_region(
+        [&](const auto& r) {
           for (std::size_t k = r.begin(); k != r.end(); ++k)
             k == 0 ? f(std::size_t{0}, half) : f(half, n);
+        },
+        [&](const auto& part) {
+          tbb::this_task_arena::isolate([&] {
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, 2, 1), part,
+                              tbb::simple_partitioner());
+          });
         });
-        tbb::this_task_arena::isolate([&] {
-          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, 2, 1), part,
-                            tbb::simple_partitioner());
-        });
-      }
-      warm_helpers();
-    });
   }
   /// Below this many items a fork costs more than half the work saves (P1 edge
-  /// costs: about 0.4 us each; a fork and join with a warm helper, 1-2 us).
+  /// costs: about 0.4 us each, --profile; a CE evaluation's fork and join cost a
+  /// median 2 us beyond the work before the warm helpers, docs/performance.md).
   static constexpr std::size_t kShareItems = 24;
 
   /// Minima picked before Choose_Parent sorts its candidates (first_free_by_total).
@@ -1638,15 +1646,9 @@ class Planner {
       }
       block_event(slot, 'E');
     };
-    cool_helpers();
-    arena_.execute([&] {
-      {
-        tsan::ForkJoin region;  // TBB's fork/join, told to ThreadSanitizer (no-op otherwise)
-        const auto part = region.body(body);
-        tbb::this_task_arena::isolate(
-            [&] { tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), part); });
-      }
-      warm_helpers();  // joined first: the spinners' tasks may reuse the blocks' memory
+    parallel_region(body, [&](const auto& part) {
+      tbb::this_task_arena::isolate(
+          [&] { tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), part); });
     });
     return !late.load();
   }
