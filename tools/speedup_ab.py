@@ -36,16 +36,13 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from speedup import c_ref, ref_table  # noqa: E402
+from speedup import c_ref, plan_cmd, ref_table  # noqa: E402
 
 
 def solve(carrt, scenario, planner, seed, threads, out, iterations=None, budget=None, pin=None):
-    cmd = [carrt, "plan", scenario, "--planner", planner, "--seed", str(seed), "--threads", str(threads),
-           "--out", out, "--quiet"]
-    cmd += ["--iterations", str(iterations), "--time", "1000"] if iterations else ["--time", str(budget)]
-    if pin is not None:
-        cmd = ["taskset", "-c", str(pin)] + cmd
-    subprocess.run(cmd, check=True)
+    """One solve (speedup.py's command line), pinned to core `pin` when it is not None."""
+    cmd = plan_cmd(carrt, scenario, planner, seed, threads, 1000 if iterations else budget, out, iterations)
+    subprocess.run(cmd, check=True, preexec_fn=(lambda: os.sched_setaffinity(0, {pin})) if pin is not None else None)
     return json.load(open(out))
 
 
