@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
@@ -583,6 +584,144 @@ TEST(ArmProblemTest, RewireFactorZeroIsTheSpreadOneForOneAndTwoArms) {
   settings = toy_settings();
   settings.max_iterations = 1;
   EXPECT_EQ(plan(two, PlannerKind::CarrtW, settings).settings.rewire_factor, kRewireFactorSpread);
+}
+
+// Arm scenarios an embedder builds in memory go through the same contract as files:
+// plan() validates them, and each broken field is named.
+TEST(ArmScenarioValidate, NamesEachBrokenFieldOfAnInMemoryScenario) {
+  const ArmScenario good = arm_scenario_from_json(toy_json());
+  EXPECT_NO_THROW(good.validate());
+  auto error_of = [](const ArmScenario& s) {
+    try {
+      s.validate();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  auto s = good;
+  s.arms.clear();
+  EXPECT_NE(error_of(s).find("'space.arms': must name 1 or 2 arms"), std::string::npos);
+  s = good;
+  s.arms = {ArmSide::Right, ArmSide::Right};
+  EXPECT_NE(error_of(s).find("'space.arms': names the same arm twice"), std::string::npos);
+  s = good;
+  s.fixed_arms = {FixedArm{ArmSide::Left, {}}, FixedArm{ArmSide::Left, {}}};
+  EXPECT_NE(error_of(s).find("'space.fixed_arms[1]': names the same arm twice"), std::string::npos)
+      << error_of(s);
+  s = good;
+  s.start.pop_back();
+  EXPECT_NE(error_of(s).find("'start': must be an array of 5 numbers"), std::string::npos);
+  s = good;
+  s.goal_center.push_back(0.0);
+  EXPECT_NE(error_of(s).find("'goal.center': must be an array of 5 numbers"), std::string::npos);
+  s = good;
+  s.energy.epsilon = -0.01;
+  EXPECT_NE(error_of(s).find("'cost.epsilon': must be >= 0"), std::string::npos);
+  s = good;
+  s.energy.step = 0;
+  EXPECT_NE(error_of(s).find("'cost.step': must be > 0"), std::string::npos);
+  s = good;
+  s.collision_step = std::numeric_limits<double>::infinity();
+  EXPECT_NE(error_of(s).find("'collision_step': must be > 0"), std::string::npos);
+  s = good;
+  s.obstacles.push_back({Vector3d(0.1, 0.1, 0.1), Vector3d(0.2, 0.1, 0.2)});
+  EXPECT_NE(error_of(s).find("'obstacles[0]': box min must be < max"), std::string::npos)
+      << error_of(s);
+  try {
+    plan(s, PlannerKind::RrtStar, PlannerSettings{});
+    ADD_FAILURE() << "an invalid in-memory arm scenario was planned";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("box min must be < max"), std::string::npos);
+  }
+}
+
+TEST(ArmScenarioLoader, RejectsUnknownKindsNamingThem) {
+  auto j = toy_json();
+  j["space"]["type"] = "humanoid";
+  EXPECT_NE(load_error(j).find("'space.type': unknown space type 'humanoid'"), std::string::npos)
+      << load_error(j);
+  for (const auto& arms : {nlohmann::json::array(), nlohmann::json{"right", "left", "right"},
+                           nlohmann::json("right")}) {
+    j = toy_json();
+    j["space"]["arms"] = arms;
+    EXPECT_NE(load_error(j).find("'space.arms': must be [\"right\"], [\"left\"] or"),
+              std::string::npos)
+        << load_error(j);
+  }
+  j = toy_json();
+  j["obstacles"].push_back(
+      {{"type", "sphere"}, {"min", {0.1, 0.1, 0.1}}, {"max", {0.2, 0.2, 0.2}}});
+  EXPECT_NE(load_error(j).find("unknown obstacle type 'sphere'"), std::string::npos)
+      << load_error(j);
+  j = toy_json();
+  j["cost"]["type"] = "integral";
+  EXPECT_NE(load_error(j).find("'cost.type': unknown cost type 'integral'"), std::string::npos)
+      << load_error(j);
+  j = toy_json();
+  j["cost"]["model"] = "mw";
+  EXPECT_EQ(arm_scenario_from_json(j).energy.model, ArmEnergyModel::MechanicalWork);
+}
+
+// check_path on arms: each way a joint-space path can be wrong is named.
+TEST(ArmCheckPath, NamesWhatIsWrongWithAPath) {
+  const ArmScenario s = arm_scenario_from_json(toy_json());
+  const auto p = make_arm_problem<5, ArmEnergyModel::Abs>(s);
+  auto problem = [&](const std::vector<std::vector<double>>& path) {
+    const PathCheck c = check_path(s, path);
+    EXPECT_FALSE(c.valid);
+    return c.problem;
+  };
+  const std::vector<double> start = s.start, goal = s.goal_center;
+  EXPECT_EQ(problem({}), "empty path");
+  EXPECT_NE(problem({start, {0.0, 0.0, 0.0, 0.4, 0.0, 0.0}, goal}).find("point 1 has 6"),
+            std::string::npos);
+  auto moved = start;
+  moved[0] += 1e-6;
+  EXPECT_EQ(problem({moved, goal}), "path does not start at the start");
+  EXPECT_EQ(problem({start, start}), "path does not end inside the goal region");
+  std::vector<double> beyond = start;
+  beyond[1] = 0.4;  // beyond RShoulderRoll's 0.314159
+  EXPECT_EQ(problem({start, beyond, goal}), "point 1 is outside the joint limits");
+  // Straight down through the legs between two free configurations.
+  const std::vector<double> down1{1.2, -0.35, 0.0, 0.2, 0.0}, down2{1.2, 0.3, 0.0, 0.2, 0.0};
+  const Q q0{start[0], start[1], start[2], start[3], start[4]};
+  const bool first_free = p.segment_valid(q0, Q{1.2, -0.35, 0.0, 0.2, 0.0});
+  EXPECT_EQ(problem({start, down1, down2, goal}), "segment " + std::to_string(first_free ? 1 : 0) +
+                                                      " collides at the checking resolution");
+}
+
+// The direction-dependent model ("mw": positive increments of the potential energy)
+// plans end to end on one and two arms with costs that are the exact energies of the
+// reported paths, the same for one and two threads, and never above the "abs" model's
+// energy of the same path (max(0, dV) <= |dV| <= sum_j |tau_j dq_j|).
+TEST(ArmProblemTest, MechanicalWorkModelPlansWithExactCosts) {
+  for (const char* file : {"p3-toy-1arm.json", "p3-toy-2arm.json"}) {
+    SCOPED_TRACE(file);
+    std::ifstream in(std::string(CARRT_SCENARIO_DIR) + "/" + file);
+    nlohmann::json j = nlohmann::json::parse(in);
+    const ArmScenario abs = arm_scenario_from_json(j);
+    j["cost"]["model"] = "mw";
+    const ArmScenario mw = arm_scenario_from_json(j);
+    ASSERT_EQ(mw.energy.model, ArmEnergyModel::MechanicalWork);
+    for (const PlannerKind kind : {PlannerKind::RrtStar, PlannerKind::CarrtW}) {
+      SCOPED_TRACE(planner_name(kind));
+      PlannerSettings settings = toy_settings();
+      const PlanResult one = plan(mw, kind, settings);
+      settings.threads = 2;
+      const PlanResult two = plan(mw, kind, settings);
+      ASSERT_TRUE(one.solved);
+      EXPECT_EQ(one.path, two.path);
+      EXPECT_EQ(one.cost, two.cost);
+      const PathCheck c = check_path(mw, one.path);
+      ASSERT_TRUE(c.valid) << c.problem;
+      EXPECT_NEAR(c.cost, one.cost, 1e-9 * one.cost);
+      const PathCheck a = check_path(abs, one.path);
+      ASSERT_TRUE(a.valid) << a.problem;
+      EXPECT_LT(c.cost, a.cost);  // strictly: these paths move the arm down as well as up
+      EXPECT_GT(c.cost, 0.0);
+    }
+  }
 }
 
 class ArmCli : public test::TempDirTest {};

@@ -748,6 +748,43 @@ TEST(Solve, CheckpointsRecordTheStateAtEachRequestedTime) {
   EXPECT_THROW(plan(s, PlannerKind::CarrtW, settings), InputError);
 }
 
+// check_path is the embedder's independent verdict on a path: each way a path can
+// be wrong is named, and a valid one costs the sum of its exact edges.
+TEST(CheckPath, NamesWhatIsWrongWithAPlanePath) {
+  for (const CostType type : {CostType::Integral, CostType::MechanicalWork}) {
+    SCOPED_TRACE(type == CostType::Integral ? "integral" : "work");
+    const PlaneScenario s = bumpy_with_obstacles(type);
+    // Below the two boxes and the disc, then up the east side into the goal disc.
+    const std::vector<std::vector<double>> ok{{-11, -9}, {-5, -9}, {12, -9}, {12, 9.5}, {11, 10}};
+    const PathCheck good = check_path(s, ok);
+    ASSERT_TRUE(good.valid) << good.problem;
+    EXPECT_NEAR(good.cost, test::ref_path_cost(s, ok), 1e-3 * good.cost);
+    auto problem = [&](std::vector<std::vector<double>> path) {
+      const PathCheck c = check_path(s, path);
+      EXPECT_FALSE(c.valid);
+      return c.problem;
+    };
+    EXPECT_EQ(problem({}), "empty path");
+    auto three_d = ok;
+    three_d[2].push_back(0.0);
+    EXPECT_EQ(problem(three_d), "point 2 is not 2-D");
+    auto moved = ok;
+    moved[0][0] += 1e-6;
+    EXPECT_EQ(problem(moved), "path does not start at the start");
+    auto short_of = ok;
+    short_of.pop_back();
+    EXPECT_EQ(problem(short_of), "path does not end inside the goal region");
+    // Straight through the first box, and out of the bounds and back.
+    EXPECT_EQ(problem({{-11, -9}, {0, 0}, {11, 10}}),
+              "segment 0 leaves the bounds or hits an obstacle");
+    EXPECT_EQ(problem({{-11, -9}, {-5, -9}, {12, -9}, {16, 0}, {11, 10}}),
+              "segment 2 leaves the bounds or hits an obstacle");
+    // The same through carrt::Scenario.
+    EXPECT_EQ(check_path(Scenario{s}, moved).problem, "path does not start at the start");
+    EXPECT_EQ(check_path(Scenario{s}, ok).cost, good.cost);
+  }
+}
+
 TEST(Solve, UnreachableGoalIsUnsolvedNotAnError) {
   auto s = ridge();
   s.obstacles.boxes.push_back({{3, -2}, {7, -1.5}});

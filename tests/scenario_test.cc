@@ -511,6 +511,35 @@ TEST_F(ScenarioTest, ValidateRejectsInfiniteBoundsAndHugeMapValuesOfInMemoryScen
       test::grid_from(3, 3, 0.0, 10.0, [](double, double) { return 1e300; }));
   EXPECT_NE(error_of([&] { huge.validate(); }).find("'cost.map': holds a value of magnitude"),
             std::string::npos);
+  // Maps an embedder builds by hand: too small, empty or inverted bounds, huge bounds.
+  auto none = s;
+  none.map = nullptr;
+  EXPECT_NE(error_of([&] { none.validate(); }).find("'cost.map': missing"), std::string::npos);
+  auto one_row = s;
+  one_row.map = std::make_shared<const kernels::Grid2>(
+      test::grid_from(1, 3, 0.0, 10.0, [](double, double) { return 1.0; }));
+  EXPECT_NE(error_of([&] {
+              one_row.validate();
+            }).find("'cost.map': needs at least 2 rows and 2 columns of values"),
+            std::string::npos);
+  auto short_values = s;
+  auto g = test::grid_from(3, 3, 0.0, 10.0, [](double, double) { return 1.0; });
+  g.values.pop_back();
+  short_values.map = std::make_shared<const kernels::Grid2>(g);
+  EXPECT_NE(error_of([&] { short_values.validate(); }).find("needs at least 2 rows"),
+            std::string::npos);
+  auto inverted = s;
+  g = test::grid_from(3, 3, 0.0, 10.0, [](double, double) { return 1.0; });
+  g.ymin = g.ymax;
+  inverted.map = std::make_shared<const kernels::Grid2>(g);
+  EXPECT_NE(error_of([&] { inverted.validate(); }).find("'cost.map.bounds': min must be < max"),
+            std::string::npos);
+  auto far = s;
+  g = test::grid_from(3, 3, 0.0, 10.0, [](double, double) { return 1.0; });
+  g.xmin = -1e16;
+  far.map = std::make_shared<const kernels::Grid2>(g);
+  EXPECT_NE(error_of([&] { far.validate(); }).find("'cost.map.bounds': magnitude above the limit"),
+            std::string::npos);
 }
 
 }  // namespace
