@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
 #include <type_traits>
@@ -717,6 +718,61 @@ TEST(Solve, ResultNamesTheSettingsThatRanAndReproducesFromThem) {
     EXPECT_EQ(r2.path, r.path);
     EXPECT_EQ(r2.cost, r.cost);
   }
+}
+
+// The result file's optional parts, as `carrt plan` writes them: the polish's
+// fields, the vertex cap's rewire-only iterations, the profile snapshots and the
+// dumped trees all say what the solve did, and survive a round trip through text.
+TEST(Solve, ResultJsonHoldsThePolishTheCapTheSnapshotsAndTheTrees) {
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  auto st = iterations(1500, 1);
+  st.polish = 0.2;
+  st.polish_rounds = 5;
+  st.max_vertices = 600;
+  st.record_tree = true;
+  st.profile_every = kProfilingCompiledIn ? 500 : 0;
+  const PlanResult r = plan(s, PlannerKind::CarrtW, st);
+  ASSERT_TRUE(r.solved);
+  const auto j = nlohmann::json::parse(result_to_json(r, "bumpy", PlannerKind::CarrtW, st).dump());
+  const auto& stats = j["stats"];
+  EXPECT_EQ(stats["vertices_Te"].get<std::uint64_t>(), 600u);
+  ASSERT_TRUE(stats.contains("rewire_only_iterations"));
+  EXPECT_GT(stats["rewire_only_iterations"].get<std::uint64_t>(), 0u);
+  EXPECT_EQ(stats["rewire_only_iterations"].get<std::uint64_t>(), r.stats.rewire_only_iterations);
+  ASSERT_TRUE(stats.contains("polish_s"));
+  EXPECT_GE(stats["polish_s"].get<double>(), 0.0);
+  EXPECT_GE(stats["unpolished_cost"].get<double>(), j["cost"].get<double>());
+  const PathCheck c = check_path(s, j["path"].get<std::vector<std::vector<double>>>());
+  ASSERT_TRUE(c.valid) << c.problem;
+  EXPECT_NEAR(c.cost, j["cost"].get<double>(), 1e-9 * c.cost);
+  if (kProfilingCompiledIn) {
+    ASSERT_EQ(j["profile_samples"].size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(j["profile_samples"][k]["iterations"].get<std::uint64_t>(), 500 * (k + 1));
+      EXPECT_TRUE(j["profile_samples"][k]["phases"].contains("edge_cost"));
+    }
+  }
+  const auto t = nlohmann::json::parse(tree_to_json(r.tree).dump());
+  EXPECT_EQ(t["dim"].get<int>(), 2);
+  const auto n = t["vertices"].size();
+  ASSERT_EQ(n, r.stats.vertices_te);
+  ASSERT_EQ(t["parent"].size(), n);
+  ASSERT_EQ(t["in_T"].size(), n);
+  EXPECT_EQ(t["vertices"][0].get<std::vector<double>>(),
+            (std::vector<double>{s.start[0], s.start[1]}));
+  EXPECT_EQ(t["parent"][0].get<long long>(), -1);
+  std::uint64_t in_t = 0;
+  for (std::size_t v = 1; v < n; ++v) {
+    const auto u = t["parent"][v].get<long long>();
+    EXPECT_GE(u, 0);
+    EXPECT_LT(u, static_cast<long long>(n));
+    // T is a subtree of T_e: a vertex of T hangs below a vertex of T.
+    if (t["in_T"][v].get<int>() == 1) {
+      EXPECT_EQ(t["in_T"][static_cast<std::size_t>(u)], 1);
+    }
+  }
+  for (const auto& f : t["in_T"]) in_t += f.get<int>() == 1;
+  EXPECT_EQ(in_t, r.stats.vertices_t);
 }
 
 TEST(Solve, CheckpointsRecordTheStateAtEachRequestedTime) {
