@@ -172,6 +172,13 @@ TEST(BenchSuite, BadSuitesNameTheField) {
       {"settings",
        {{"settings", {{"rrt", {{"range", -1.0}}}}}},
        "'settings.rrt': planner setting 'range' must be > 0"},
+      {"settings", {{"settings", {1, 2}}}, "'settings': must be an object"},
+      {"name", {{"name", ""}}, "'name': must be a non-empty string"},
+      {"name", {{"name", 7}}, "'name': must be a non-empty string"},
+      {"seeds", {{"seeds", "20"}}, "'seeds': must be a count (1..N) or a non-empty array"},
+      {"seeds", {{"seeds", json::array()}}, "'seeds': must be a count (1..N) or a non-empty"},
+      {"deadlines", {{"deadlines", 1.0}}, "'deadlines': must be a non-empty array of seconds"},
+      {"deadlines", {{"deadlines", nullptr}}, "'deadlines': missing"},
   };
   for (const auto& c : cases) {
     json j = tiny_suite();
@@ -180,6 +187,36 @@ TEST(BenchSuite, BadSuitesNameTheField) {
     EXPECT_NE(msg.find(c.expect), std::string::npos) << c.field << ": " << msg;
     EXPECT_EQ(msg.rfind("suite field '", 0), 0u) << msg;
   }
+}
+
+// Scenario names key the jobs and name the output files: two scenarios of the
+// same name (the same file twice, or two files that say the same "name") are an
+// input error before any job runs.
+TEST(BenchSuite, TwoScenariosOfOneNameAreRejected) {
+  json j = tiny_suite();
+  j["scenarios"].push_back(j["scenarios"][0]);
+  const auto suite = carrt::bench::parse_suite(j, ".");
+  try {
+    carrt::bench::prepare_scenarios(suite);
+    ADD_FAILURE() << "two scenarios named p1o-s2 accepted";
+  } catch (const carrt::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'scenarios[1]': a second scenario named 'p1o-s2'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// --full is the paper's protocol on the shared set: every one of its scenario files
+// loads, under a distinct name, and the suite survives the journal's round trip.
+TEST(BenchSuite, FullPresetIsThePapersProtocolOnTheSharedSet) {
+  const auto full = carrt::bench::full_suite(CARRT_SCENARIO_DIR);
+  EXPECT_EQ(full.scenarios.size(), 15u);
+  EXPECT_EQ(full.planners.size(), 6u);
+  EXPECT_EQ(full.seeds.size(), 20u);
+  EXPECT_EQ(full.deadlines.front(), 0.01);
+  EXPECT_EQ(full.deadlines.back(), 10.0);
+  EXPECT_EQ(carrt::bench::prepare_scenarios(full).size(), 15u);
+  EXPECT_EQ(carrt::bench::parse_suite(full.to_json(), "/x").to_json(), full.to_json());
 }
 
 TEST(BenchSuite, UnknownPlannerIsRejectedBeforeAnyJob) {
@@ -475,6 +512,25 @@ TEST_F(BenchRun, CliBadSuiteExitsTwoNamingTheField) {
             std::string::npos)
       << log;
   EXPECT_NE(log.find("bad.json"), std::string::npos) << log;
+  // A suite file that is JSON but not an object, and a bench with no scenarios at all.
+  {
+    std::ofstream f(dir_ / "array.json");
+    f << "[1, 2]";
+  }
+  auto run_bench = [&](const std::string& args) {
+    const int rc = std::system((std::string(CARRT_CLI_PATH) + " bench " + args + " --out " +
+                                (dir_ / "o2").string() + " > " + (dir_ / "log2").string() + " 2>&1")
+                                   .c_str());
+    EXPECT_TRUE(WIFEXITED(rc));
+    return std::make_pair(WEXITSTATUS(rc), read_text(dir_ / "log2"));
+  };
+  auto [rc_array, log_array] = run_bench((dir_ / "array.json").string());
+  EXPECT_EQ(rc_array, 2);
+  EXPECT_NE(log_array.find("suite field '(top level)': must be a JSON object"), std::string::npos)
+      << log_array;
+  auto [rc_none, log_none] = run_bench("--planners rrt --seeds 1");
+  EXPECT_EQ(rc_none, 2);
+  EXPECT_NE(log_none.find("bench: no scenarios"), std::string::npos) << log_none;
   // --stop-after ends with code 3 and --resume completes the sweep (exit 0).
   j["deadlines"] = {1000.0};
   j["max_iterations"] = 50;
