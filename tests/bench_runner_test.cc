@@ -189,6 +189,27 @@ TEST(BenchSuite, BadSuitesNameTheField) {
   }
 }
 
+// A range above the default eta binds only the planners that read eta: the
+// suite's "*" block with range 8 is fine for RRT, RRT* and a backend's label, and
+// an error naming the CARRT* planner's block otherwise.
+TEST(BenchSuite, LongRangeIsAnErrorForCarrtOnly) {
+  json j = tiny_suite();
+  j["planners"] = {"rrt", "rrtstar", "scerrt", "ompl-rrtstar"};
+  j["settings"] = {{"*", {{"range", 8.0}}}};
+  const auto suite = carrt::bench::parse_suite(j, ".");
+  EXPECT_EQ(carrt::bench::planner_settings(suite, "rrtstar").range, 8.0);
+  EXPECT_EQ(carrt::bench::planner_settings(suite, "ompl-rrtstar").range, 8.0);
+  j["planners"] = {"rrtstar", "carrt-w+polish"};
+  const std::string msg = expect_input_error(j);
+  EXPECT_NE(msg.find("'settings.carrt-w+polish': planner setting 'ce_threshold'"),
+            std::string::npos)
+      << msg;
+  j["settings"]["carrt-w+polish"] = {{"ce_threshold", 9.0}};
+  EXPECT_EQ(carrt::bench::planner_settings(carrt::bench::parse_suite(j, "."), "carrt-w+polish")
+                .ce_threshold,
+            9.0);
+}
+
 // Scenario names key the jobs and name the output files: two scenarios of the
 // same name (the same file twice, or two files that say the same "name") are an
 // input error before any job runs.

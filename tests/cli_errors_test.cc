@@ -454,6 +454,16 @@ TEST_F(CliErrors, TooFewCeSamples) {
 }
 TEST_F(CliErrors, CeThresholdNotAboveRange) {
   expect_error(plan(base_scenario(), flat_csv, "--range 2 --ce-threshold 1"), {"'ce_threshold'"});
+  // The default eta (6) against a longer range: an error for CARRT*, which reads
+  // eta, none for the planners that never do.
+  for (const char* p : {"carrt-w", "carrt-m"})
+    expect_error(plan(base_scenario(), flat_csv, std::string("--planner ") + p + " --range 8"),
+                 {"'ce_threshold'", "CARRT*", "--ce-threshold"});
+  for (const char* p : {"rrt", "rrtstar", "scerrt", "tcerrt"})
+    EXPECT_EQ(plan(base_scenario(), flat_csv, std::string("--planner ") + p + " --range 8").code, 0)
+        << p;
+  expect_error(plan(base_scenario(), flat_csv, "--planner rrtstar --ce-threshold nan"),
+               {"'ce_threshold'"});
 }
 TEST_F(CliErrors, PolishShareOfOne) {
   expect_error(plan(base_scenario(), flat_csv, "--polish 1"), {"'polish'", "[0, 1)"});

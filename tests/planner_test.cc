@@ -631,6 +631,30 @@ TEST(Settings, RewireFactorZeroMeansThePlannersDefaultForTheSpace) {
   }
 }
 
+// eta > rho is CARRT*'s rule (it alone reads eta): a range above the default eta
+// is valid for the other four planners, and validate() without a kind, which
+// holds for every planner at once, refuses it.
+TEST(Settings, EtaAboveRangeBindsOnlyCarrt) {
+  PlannerSettings st;
+  st.range = 8;
+  for (const auto kind :
+       {PlannerKind::Rrt, PlannerKind::RrtStar, PlannerKind::Scerrt, PlannerKind::Tcerrt})
+    EXPECT_NO_THROW(st.validate(kind)) << planner_name(kind);
+  for (const auto kind : {PlannerKind::CarrtW, PlannerKind::CarrtM})
+    EXPECT_THROW(st.validate(kind), InputError) << planner_name(kind);
+  EXPECT_THROW(st.validate(), InputError);
+  const auto r = plan(bumpy_with_obstacles(CostType::Integral), PlannerKind::RrtStar, [&] {
+    auto s = iterations(300, 1);
+    s.range = 8;
+    return s;
+  }());
+  ASSERT_TRUE(r.solved);
+  st.ce_threshold = 9;
+  EXPECT_NO_THROW(st.validate());
+  st.ce_threshold = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(st.validate(PlannerKind::RrtStar), InputError);
+}
+
 // The cap bounds every edge Near can create, so no edge of either tree is
 // longer than max(range, cap) (steering makes edges up to range); without it
 // the early radius (several metres here) makes longer ones. A cap above every

@@ -288,7 +288,14 @@ PlannerSettings planner_settings(const Suite& suite, const std::string& planner)
   s.threads = suite.threads_per_job;
   if (suite.max_iterations > 0) s.max_iterations = suite.max_iterations;
   try {
-    s.validate();
+    // A backend's planners (OMPL's RRT* family) read range and rewire_factor as
+    // RRT* does, and never eta.
+    PlannerKind kind = PlannerKind::RrtStar;
+    try {
+      kind = parse_carrt_label(planner).kind;
+    } catch (const InputError&) {
+    }
+    s.validate(kind);
   } catch (const InputError& e) {
     fail("settings." + planner, e.what());
   }

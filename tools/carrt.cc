@@ -165,7 +165,7 @@ int run_plan(const PlanOptions& o) {
   s.profile = o.profile || o.profile_every > 0 || !o.trace_file.empty();
   s.profile_every = o.profile_every;
   s.trace = !o.trace_file.empty();
-  s.validate();
+  s.validate(kind);
   const carrt::PlanResult r = carrt::plan(scenario, kind, s);
   const nlohmann::json j = carrt::result_to_json(r, scenario_name, kind, s);
   if (!o.out.empty()) write_text_file(o.out, j.dump(1) + '\n', "--out");

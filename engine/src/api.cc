@@ -38,7 +38,7 @@ WorkerThreads::~WorkerThreads() = default;
 
 PlanResult plan(const PlaneScenario& scenario, PlannerKind kind, const PlannerSettings& settings) {
   const auto started = std::chrono::steady_clock::now();  // the budget covers the set-up too
-  settings.validate();
+  settings.validate(kind);
   scenario.validate();
   if (scenario.cost_type == CostType::Integral) {
     const auto problem = make_integral_problem(scenario);
@@ -225,7 +225,7 @@ struct SolverOn final : Solver::Impl {
 }  // namespace
 
 Solver::Solver(const PlaneScenario& scenario, PlannerKind kind, const PlannerSettings& settings) {
-  settings.validate();
+  settings.validate(kind);
   scenario.validate();
   if (scenario.cost_type == CostType::Integral)
     impl_ = std::make_unique<SolverOn<IntegralProblem>>(scenario, make_integral_problem(scenario),

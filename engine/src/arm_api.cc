@@ -25,7 +25,7 @@ auto with_arm_problem(const ArmScenario& s, F&& f) {
 }  // namespace
 
 PlanResult plan(const ArmScenario& scenario, PlannerKind kind, const PlannerSettings& settings) {
-  settings.validate();
+  settings.validate(kind);
   scenario.validate();
   if (kind == PlannerKind::CarrtM)
     throw InputError(

@@ -102,6 +102,10 @@ void require(bool ok, const char* name, const char* rule) {
 }  // namespace
 
 void PlannerSettings::validate() const {
+  validate(PlannerKind::CarrtW);  // its rules include every other planner's
+}
+
+void PlannerSettings::validate(PlannerKind kind) const {
   require(std::isfinite(time_limit_s) && time_limit_s > 0, "time_limit_s",
           "must be finite and > 0 seconds");
   require(threads <= kMaxThreads, "threads", kMaxThreadsRule);
@@ -112,8 +116,13 @@ void PlannerSettings::validate() const {
   require(std::isfinite(max_near_radius) && max_near_radius >= 0, "max_near_radius",
           "must be finite and >= 0 metres (0: no cap)");
   require(goal_bias >= 0 && goal_bias < 1, "goal_bias", "must be in [0, 1)");
-  require(std::isfinite(ce_threshold) && ce_threshold > range, "ce_threshold",
-          "(eta) must be > range (rho)");
+  require(std::isfinite(ce_threshold) && ce_threshold > 0, "ce_threshold", "(eta) must be > 0");
+  // Only CARRT* reads eta, so only its planners tie it to rho: rrtstar --range 8
+  // must not fail on a CE default it never uses.
+  if (kind == PlannerKind::CarrtW || kind == PlannerKind::CarrtM)
+    require(ce_threshold > range, "ce_threshold",
+            "(eta) must be > range (rho) for CARRT* (default eta 6; raise --ce-threshold with "
+            "--range)");
   // Upper bounds keep one CE iteration's single, uninterruptible steps (the
   // straight line's ranking, a refit) short; the paper uses m <= 6. The sample
   // buffer (N_t x m x dim) is bounded by Planner, which knows dim.

@@ -123,7 +123,7 @@ class Planner {
         index_t_(tree_.pos),
         arena_(settings.threads == 0 ? tbb::task_arena::automatic
                                      : static_cast<int>(settings.threads)) {
-    s_.validate();
+    s_.validate(kind_);
     s_.ce_iterations = ce_iterations_for(s_, kind_);
     s_.rewire_factor = rewire_factor_for(s_, kind_, static_cast<std::size_t>(D));
     if (kind_ == PlannerKind::CarrtM && !kHasUnicycle)

@@ -101,8 +101,11 @@ struct PlannerSettings {
   unsigned scerrt_components = 8;      // SCERRT*: mixture components (arc-length bins)
   unsigned tcerrt_waypoints = 10;      // TCERRT*: waypoints per sampled trajectory
 
-  /// Throws InputError naming the first invalid parameter (the rules are in
-  /// docs/planners.md). Thread-safe (const, no state); O(1).
+  /// Throws InputError naming the first invalid parameter for planner `kind`
+  /// (the rules are in docs/planners.md; eta > rho binds the CARRT* planners
+  /// only, the ones that read eta). Thread-safe (const, no state); O(1).
+  void validate(PlannerKind kind) const;
+  /// The rules of every planner at once: valid here is valid for each kind.
   void validate() const;
 };
 
