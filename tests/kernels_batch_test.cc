@@ -369,6 +369,71 @@ TEST(PolylineBatch, IntegralMatchesScalarAndApproximatesExactCost) {
   EXPECT_NEAR(polyline_cost(model, pts, 4), exact, 1e-3 * exact);
 }
 
+// ranking_step's promise: on any line the midpoint rule at that step is within
+// kRankingTolerance of the map's mean |value| per metre of the exact integral
+// (plus the ranking copy's single-precision rounding), never coarser than the
+// map's curvature allows, never finer than a cell. Planes rank in one step per
+// segment, exactly; cell-scale noise ranks at one cell.
+TEST(RankingStep, KeepsTheMidpointErrorWithinItsShareOfTheMeanCost) {
+  const auto fine = [](double wavelength) {
+    return test::grid_from(301, 301, -15, 15, [wavelength](double x, double y) {
+      return 0.55 + 0.5 * std::sin(6.28 * x / wavelength + 0.3) * std::cos(6.28 * y / wavelength);
+    });
+  };
+  Rng rng(21);
+  for (const double wavelength : {3.0, 10.0, 30.0}) {
+    SCOPED_TRACE(wavelength);
+    const Grid2 g = fine(wavelength);
+    const double h = ranking_step(g), cell = g.hx();
+    EXPECT_GT(h, cell);
+    double mean = 0;
+    for (const double v : g.values) mean += std::abs(v);
+    mean /= static_cast<double>(g.values.size());
+    const auto rank = make_rank_grid(std::make_shared<const Grid2>(g));
+    const IntegralPolylineCost model{rank.get(), 0.0, h};
+    double worst = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+      const double pts[] = {rng.uniform(-15, 15), rng.uniform(-15, 15), rng.uniform(-15, 15),
+                            rng.uniform(-15, 15)};
+      const double len = std::hypot(pts[2] - pts[0], pts[3] - pts[1]);
+      const double err =
+          std::abs(polyline_cost(model, pts, 2) - line_integral_exact(g, pts, pts + 2));
+      worst = std::max(worst, err / (len * mean));
+    }
+    EXPECT_LE(worst, kRankingTolerance + 1e-6);
+    // Four times the step breaks the tolerance on some line: the bound (a worst
+    // case, about 7x the worst error seen here) does not make the step needlessly fine.
+    if (wavelength == 3.0) {
+      const IntegralPolylineCost coarse{rank.get(), 0.0, 4 * h};
+      double worst_coarse = 0;
+      for (int trial = 0; trial < 400; ++trial) {
+        const double pts[] = {rng.uniform(-15, 15), rng.uniform(-15, 15), rng.uniform(-15, 15),
+                              rng.uniform(-15, 15)};
+        const double len = std::hypot(pts[2] - pts[0], pts[3] - pts[1]);
+        worst_coarse = std::max(worst_coarse, std::abs(polyline_cost(coarse, pts, 2) -
+                                                       line_integral_exact(g, pts, pts + 2)) /
+                                                  (len * mean));
+      }
+      EXPECT_GT(worst_coarse, kRankingTolerance);  // 0.024 against 0.0015 at the step
+    }
+  }
+  // Longer waves rank in longer steps.
+  EXPECT_LT(ranking_step(fine(3.0)), ranking_step(fine(10.0)));
+  // A plane: no curvature, one step per segment, and the midpoint rule is exact.
+  const Grid2 plane =
+      test::grid_from(31, 31, -15, 15, [](double x, double y) { return 2.0 + 0.1 * x - 0.05 * y; });
+  EXPECT_EQ(ranking_step(plane), std::hypot(30.0, 30.0));
+  const auto plane_rank = make_rank_grid(std::make_shared<const Grid2>(plane));
+  const IntegralPolylineCost flat{plane_rank.get(), 0.0, ranking_step(plane)};
+  const double seg[] = {-12, -3, 9, 11};
+  EXPECT_NEAR(polyline_cost(flat, seg, 2), line_integral_exact(plane, seg, seg + 2), 1e-5);
+  // Noise at the scale of a cell: one cell, the step the ranking always had.
+  Rng noise(3);
+  const Grid2 rough =
+      test::grid_from(61, 61, -15, 15, [&](double, double) { return noise.uniform(0.5, 1.5); });
+  EXPECT_EQ(ranking_step(rough), rough.hx());
+}
+
 TEST(PolylineBatch, WorkMatchesScalarAndApproximatesExactCost) {
   const Grid2 g = smooth_map(2.0);
   const auto rank = make_rank_grid(std::make_shared<const Grid2>(g));

@@ -21,6 +21,7 @@
 
 #include "carrt/engine/arm_scenario.hpp"
 #include "carrt/engine/errors.hpp"
+#include "carrt/engine/plane_problem.hpp"
 #include "test_support.hpp"
 
 namespace carrt {
@@ -373,6 +374,30 @@ TEST_F(ScenarioTest, ShippedP1S1IsA301By301Costmap) {
   EXPECT_EQ(s.map->rows, 301u);
   EXPECT_EQ(s.map->cols, 301u);
   EXPECT_GE(s.map->min_value(), 0.0);
+}
+
+// The loader computes the CE ranking's step with the ranking copy, outside any
+// solve's budget; a scenario built in memory gets the same step from
+// make_integral_problem. On the shared P1 maps it is 7.7-8.9 cells
+// (docs/performance.md); terrains rank in one cell as before.
+TEST_F(ScenarioTest, TheRankingStepComesWithTheMapsRankingCopy) {
+  for (const char* name : {"p1-s1", "p1o-s2", "p1-s4"}) {
+    SCOPED_TRACE(name);
+    const PlaneScenario s =
+        load_scenario(fs::path(CARRT_SCENARIO_DIR) / "shared" / (std::string(name) + ".json"));
+    EXPECT_GE(s.rank_step, 7.5 * s.map->hx());
+    EXPECT_LE(s.rank_step, 9.0 * s.map->hx());
+    const auto problem = make_integral_problem(s);
+    EXPECT_EQ(problem.objective.polyline_model().max_step, s.rank_step);
+    PlaneScenario in_memory = s;
+    in_memory.rank_map.reset();
+    in_memory.rank_of.reset();
+    in_memory.rank_step = 0;
+    EXPECT_EQ(make_integral_problem(in_memory).objective.polyline_model().max_step, s.rank_step);
+  }
+  const PlaneScenario terrain = load_scenario(fs::path(CARRT_SCENARIO_DIR) / "p2-s3.json");
+  EXPECT_EQ(make_work_problem(terrain).objective.polyline_model().max_step,
+            std::min(terrain.map->hx(), terrain.map->hy()));
 }
 
 }  // namespace

@@ -11,10 +11,18 @@
 #include <vector>
 
 #include "carrt/engine/errors.hpp"
+#include "carrt/kernels/polyline_batch.hpp"
 #include "carrt/kernels/rng.hpp"
 #include "json_fields.hpp"
 
 namespace carrt {
+
+void PlaneScenario::prepare_rank_map() {
+  rank_map = map ? kernels::make_rank_grid(map) : nullptr;
+  rank_of = map;
+  rank_step = map ? kernels::ranking_step(*map) : 0.0;
+}
+
 namespace {
 
 using nlohmann::json;

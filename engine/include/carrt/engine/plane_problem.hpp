@@ -26,7 +26,8 @@ struct IntegralObjective : AdditiveCost {
   std::shared_ptr<const kernels::RankGrid2>
       rank_map;  // map's ranking copy (make_integral_problem sets it)
   double epsilon = 0.01;
-  double min_cost = 0.0;  // min of the map, for the heuristic
+  double min_cost = 0.0;   // min of the map, for the heuristic
+  double rank_step = 0.0;  // the CE ranking's midpoint step (kernels::ranking_step of the map)
   /// The map's finest grid spacing: the scale of the polish's moves.
   double grid_spacing() const { return std::min(map->hx(), map->hy()); }
 
@@ -62,9 +63,10 @@ struct IntegralObjective : AdditiveCost {
     return (0.5 * (map->sample(x0, y0) + map->sample(x1, y1)) + epsilon) * ds;
   }
   kernels::IntegralStepCost rollout_model() const { return {map.get(), epsilon}; }
-  /// CE waypoint ranking: midpoint rule with steps of at most one grid cell.
+  /// CE waypoint ranking: the midpoint rule with steps of at most rank_step, at
+  /// least one grid cell (0, an objective built by hand: one cell).
   kernels::IntegralPolylineCost polyline_model() const {
-    return {rank_map.get(), epsilon, std::min(map->hx(), map->hy())};
+    return {rank_map.get(), epsilon, std::max(rank_step, std::min(map->hx(), map->hy()))};
   }
 };
 
@@ -246,6 +248,7 @@ inline IntegralProblem make_integral_problem(const PlaneScenario& s) {
   o.rank_map = rank_grid_of(s);
   o.epsilon = s.epsilon;
   o.min_cost = s.map->min_value();
+  o.rank_step = s.rank_map && s.rank_of == s.map ? s.rank_step : kernels::ranking_step(*s.map);
   return make_plane_problem(s, std::move(o));
 }
 

@@ -47,16 +47,14 @@ struct PlaneScenario {
   /// each problem builds its own. prepare_rank_map() sets both.
   std::shared_ptr<const kernels::RankGrid2> rank_map;
   std::shared_ptr<const kernels::Grid2> rank_of;
+  double rank_step = 0.0;  // kernels::ranking_step of rank_of (integral costs rank with it)
 
   /// Throws InputError naming the problem (bounds, start/goal placement, map values).
   /// O(obstacles + map cells); thread-safe (const).
   void validate() const;
   /// Builds rank_map for the current map (O(map cells)), for scenarios built in
   /// code that are solved more than once.
-  void prepare_rank_map() {
-    rank_map = map ? kernels::make_rank_grid(map) : nullptr;
-    rank_of = map;
-  }
+  void prepare_rank_map();
 };
 
 /// Reads and validates a scenario file; grid files are resolved relative to it.

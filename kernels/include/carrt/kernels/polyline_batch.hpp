@@ -6,6 +6,7 @@
 // samples, so where lanes gather they read the single-precision PairGrid2 (two
 // gathers per lookup instead of four; RankGrid2); the tree's edge costs come
 // from the exact segment kernels.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -16,8 +17,49 @@
 
 namespace carrt::kernels {
 
-/// Integral cost by the midpoint rule with steps of at most max_step (one grid
-/// cell by default: the error is second order on smooth maps).
+/// The share of a map's mean |value| per metre that ranking_step lets the
+/// midpoint rule's error bound reach. At 1 % the shared P1 maps rank with steps of
+/// 7.7-8.9 cells; steps of 8 cells instead of one cut one thread's time to 5 % of
+/// c_ref on the eight shared P1 scenarios by 47 % (sum of the median over six
+/// seeds) with 0.1 s gaps no worse (docs/performance.md, "A CE ranking step
+/// from the map's curvature").
+inline constexpr double kRankingTolerance = 0.01;
+
+/// The CE waypoint ranking's midpoint step on an integral cost map: the longest
+/// step whose midpoint-rule error bound along any line, h^2 M / 24 per metre,
+/// stays within `tolerance` of the map's mean |value|. M bounds the bilinear
+/// map's curvature along every line: max(|f_xx|, |f_yy|) from the grid's second
+/// differences (the slope jumps at cell edges, spread over their cell) plus the
+/// largest |f_xy| of a cell. On smooth maps the worst error seen is about a
+/// seventh of the bound (tests/kernels_batch_test.cc, RankingStep).
+/// Never below one grid cell (the finest step, which rough maps get), at most
+/// the map's diagonal (a plane has M = 0: one step per segment is exact). The
+/// ranking only orders CE samples, so the step changes which sample wins, never a
+/// reported cost. O(cells).
+inline double ranking_step(const Grid2& g, double tolerance = kRankingTolerance) {
+  const double hx = g.hx(), hy = g.hy(), cell = std::min(hx, hy);
+  const double diagonal = planar_length(g.xmax - g.xmin, g.ymax - g.ymin);
+  double fxx = 0, fyy = 0, fxy = 0, sum = 0;
+  for (std::size_t i = 0; i < g.rows; ++i)
+    for (std::size_t j = 0; j < g.cols; ++j) {
+      const double v = g.at(i, j);
+      sum += std::abs(v);
+      if (j > 0 && j + 1 < g.cols)
+        fxx = std::fmax(fxx, std::abs(g.at(i, j + 1) - 2 * v + g.at(i, j - 1)));
+      if (i > 0 && i + 1 < g.rows)
+        fyy = std::fmax(fyy, std::abs(g.at(i + 1, j) - 2 * v + g.at(i - 1, j)));
+      if (i + 1 < g.rows && j + 1 < g.cols)
+        fxy = std::fmax(fxy, std::abs(g.at(i + 1, j + 1) - g.at(i + 1, j) - g.at(i, j + 1) + v));
+    }
+  const double curvature = std::fmax(fxx / (hx * hx), fyy / (hy * hy)) + fxy / (hx * hy);
+  const double rate = sum / static_cast<double>(g.rows * g.cols);
+  if (!(curvature > 0)) return std::fmax(cell, diagonal);
+  const double h = std::sqrt(24.0 * tolerance * rate / curvature);
+  return std::clamp(h, cell, std::fmax(cell, diagonal));
+}
+
+/// Integral cost by the midpoint rule with steps of at most max_step (the
+/// planners use ranking_step of the map; the error is second order on smooth maps).
 struct IntegralPolylineCost {
   const RankGrid2* map;
   double epsilon;
