@@ -432,6 +432,10 @@ TEST(RankingStep, KeepsTheMidpointErrorWithinItsShareOfTheMeanCost) {
   const Grid2 rough =
       test::grid_from(61, 61, -15, 15, [&](double, double) { return noise.uniform(0.5, 1.5); });
   EXPECT_EQ(ranking_step(rough), rough.hx());
+  // A map that skipped validation (a NaN value) ranks at one cell, not at NaN.
+  Grid2 broken = plane;
+  broken.values[40] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(ranking_step(broken), broken.hx());
 }
 
 TEST(PolylineBatch, WorkMatchesScalarAndApproximatesExactCost) {

@@ -53,9 +53,11 @@ inline double ranking_step(const Grid2& g, double tolerance = kRankingTolerance)
     }
   const double curvature = std::fmax(fxx / (hx * hx), fyy / (hy * hy)) + fxy / (hx * hy);
   const double rate = sum / static_cast<double>(g.rows * g.cols);
+  // A map no loader accepts (NaN or infinite values) gets the finest step.
+  if (!std::isfinite(rate) || !std::isfinite(curvature)) return cell;
   if (!(curvature > 0)) return std::fmax(cell, diagonal);
-  const double h = std::sqrt(24.0 * tolerance * rate / curvature);
-  return std::clamp(h, cell, std::fmax(cell, diagonal));
+  return std::clamp(std::sqrt(24.0 * tolerance * rate / curvature), cell,
+                    std::fmax(cell, diagonal));
 }
 
 /// Integral cost by the midpoint rule with steps of at most max_step (the
