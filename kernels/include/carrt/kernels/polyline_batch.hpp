@@ -19,10 +19,10 @@ namespace carrt::kernels {
 
 /// The share of a map's mean |value| per metre that ranking_step lets the
 /// midpoint rule's error bound reach. At 1 % the shared P1 maps rank with steps of
-/// 7.7-8.9 cells; steps of 8 cells instead of one cut one thread's time to 5 % of
-/// c_ref on the eight shared P1 scenarios by 47 % (sum of the median over six
-/// seeds) with 0.1 s gaps no worse (docs/performance.md, "A CE ranking step
-/// from the map's curvature").
+/// 7.7-8.9 cells, which cut one thread's time to 5 % of c_ref on the eight shared
+/// P1 scenarios by 48 % against one cell (sum of the medians over eight seeds, both
+/// builds in one sitting) with 0.1 s gaps no worse (docs/performance.md, "A CE
+/// ranking step from the map's curvature").
 inline constexpr double kRankingTolerance = 0.01;
 
 /// The CE waypoint ranking's midpoint step on an integral cost map: the longest
