@@ -1,6 +1,7 @@
 // Every batched kernel against its scalar reference, with fixed seeds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -367,6 +368,77 @@ TEST(PolylineBatch, IntegralMatchesScalarAndApproximatesExactCost) {
     exact += line_integral_exact(g, &pts[2 * i - 2], &pts[2 * i]) +
              0.01 * std::hypot(pts[2 * i] - pts[2 * i - 2], pts[2 * i + 1] - pts[2 * i - 1]);
   EXPECT_NEAR(polyline_cost(model, pts, 4), exact, 1e-3 * exact);
+}
+
+// The certified edge bound: below the exact integral on every segment, on smooth
+// maps (GP-like sines of three wavelengths), on cell-scale noise and on a cliff (a
+// step of 10 between two columns), scalar and batch (on the ranking copy); tight
+// where the map is smooth (within its error rate, which the tolerance sets), and
+// min_value * length where it cannot be applied (outside the grid, a NaN map).
+TEST(EdgeBound, StaysBelowTheExactIntegralWithinItsErrorRate) {
+  const auto sines = [](double wavelength) {
+    return test::grid_from(301, 301, -15, 15, [wavelength](double x, double y) {
+      return 0.55 + 0.5 * std::sin(6.28 * x / wavelength + 0.3) * std::cos(6.28 * y / wavelength);
+    });
+  };
+  Rng noise_rng(5);
+  std::vector<Grid2> maps = {
+      sines(3.0), sines(10.0), sines(30.0),
+      test::grid_from(61, 41, -15, 15, [&](double, double) { return noise_rng.uniform(0.0, 2.0); }),
+      test::grid_from(121, 121, -15, 15, [](double x, double) { return x < 0.1 ? 0.5 : 10.5; })};
+  Rng rng(33);
+  for (std::size_t m = 0; m < maps.size(); ++m) {
+    SCOPED_TRACE(m);
+    const Grid2& g = maps[m];
+    const IntegralEdgeBound eb = make_integral_edge_bound(g, kEdgeBoundTolerance);
+    ASSERT_GT(eb.step, 0.0);
+    EXPECT_GE(eb.step, std::min(g.hx(), g.hy()));
+    double mean = 0;
+    for (const double v : g.values) mean += std::abs(v);
+    mean /= static_cast<double>(g.values.size());
+    const auto rank = make_rank_grid(std::make_shared<const Grid2>(g));
+    constexpr int kSegments = 64;
+    std::vector<double> ax(kSegments), ay(kSegments), batch(kSegments);
+    double worst_gap = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+      // Short and long segments to one end, as Choose_Parent asks for them.
+      const double b[] = {rng.uniform(-15, 15), rng.uniform(-15, 15)};
+      for (int k = 0; k < kSegments; ++k) {
+        const double r = k % 2 ? rng.uniform(0.0, 3.0) : rng.uniform(0.0, 30.0);
+        const double phi = rng.uniform(0.0, 6.283185307179586);
+        ax[k] = std::clamp(b[0] + r * std::cos(phi), -15.0, 15.0);
+        ay[k] = std::clamp(b[1] + r * std::sin(phi), -15.0, 15.0);
+      }
+      integral_edge_bounds(eb, *rank, ax.data(), ay.data(), b[0], b[1], kSegments, batch.data());
+      for (int k = 0; k < kSegments; ++k) {
+        const double a[] = {ax[k], ay[k]};
+        const double exact = line_integral_exact(g, a, b);
+        const double scalar = eb.lower(g, a, b);
+        const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+        ASSERT_LE(scalar, exact) << a[0] << " " << a[1] << " -> " << b[0] << " " << b[1];
+        ASSERT_LE(batch[k], exact) << a[0] << " " << a[1] << " -> " << b[0] << " " << b[1];
+        EXPECT_GE(scalar, eb.min_value * len * (1 - 1e-12));
+        if (len > 0.5) worst_gap = std::max(worst_gap, (exact - scalar) / (len * mean));
+      }
+    }
+    // On smooth maps the bound is within twice its error rate (the tolerance)
+    // of the exact cost: it rules out most candidate edges.
+    if (m < 3) {
+      EXPECT_LE(worst_gap, 2 * kEdgeBoundTolerance + 1e-6);
+    }
+  }
+  // Outside the grid (its clamped edge has kinks the bound does not cover) and on
+  // a map no loader accepts, only min_value * length is claimed.
+  const Grid2 g = sines(10.0);
+  const IntegralEdgeBound eb = make_integral_edge_bound(g, kEdgeBoundTolerance);
+  const double out[] = {-16, 0}, in[] = {3, 2};
+  EXPECT_EQ(eb.lower(g, out, in), eb.min_value * std::hypot(19.0, 2.0));
+  Grid2 bad = g;
+  bad.values[7] = std::numeric_limits<double>::quiet_NaN();
+  const IntegralEdgeBound nan_bound = make_integral_edge_bound(bad, kEdgeBoundTolerance);
+  EXPECT_EQ(nan_bound.step, 0.0);
+  const double p[] = {0, 0}, q[] = {3, 4};
+  EXPECT_EQ(nan_bound.lower(bad, p, q), nan_bound.min_value * 5.0);
 }
 
 // ranking_step's promise: on any line the midpoint rule at that step is within

@@ -38,8 +38,8 @@ PlannerSettings iterations(std::uint64_t n, unsigned threads, std::uint64_t seed
 constexpr PlannerKind kAllPlanners[] = {PlannerKind::Rrt, PlannerKind::RrtStar, PlannerKind::CarrtW,
                                         PlannerKind::CarrtM};
 
-template <class Problem>
-void expect_same_trees(const TreeArena<2>& a, const TreeArena<2>& b) {
+template <class Problem, int D>
+void expect_same_trees(const TreeArena<D>& a, const TreeArena<D>& b) {
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(a.pos, b.pos);
   EXPECT_EQ(a.parent, b.parent);
@@ -101,6 +101,45 @@ INSTANTIATE_TEST_SUITE_P(AllPlanners, ParallelGrowth,
                                                                                        : "_work");
                          });
 
+// P1's cost without its edge bound: Choose_Parent then integrates every
+// candidate edge in one call (the path the arms take). Edge by edge with the
+// scalar kernel, as the bounded path does, so that both see the same bits.
+struct UnboundedIntegral : IntegralObjective {
+  void edge_bound() const = delete;  // hides IntegralObjective::edge_bound
+  void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to,
+                       double* out) const {
+    for (std::size_t i = 0; i < n; ++i) out[i] = motion_cost(*from[i], to).value;
+  }
+};
+static_assert(!Planner<PlaneProblem<UnboundedIntegral>>::kBoundedEdges);
+static_assert(Planner<PlaneProblem<IntegralObjective>>::kBoundedEdges);
+
+// With its edge bound, P1's Choose_Parent and rewiring integrate a fraction of
+// the edges and make the same choices as with every edge integrated: the same
+// trees, with a fifth of the exact edges or fewer (an eighth to a twelfth here).
+// (Against the batch kernel the trees part at the first tie that rounding
+// decides: collinear fragment points cost the same through one edge or two.)
+TEST(EdgeBound, ChoosesTheSameParentsAsEveryEdgeIntegrated) {
+  const auto s = load_scenario(std::string(CARRT_SCENARIO_DIR) + "/shared/p1o-s1.json");
+  for (const auto kind : {PlannerKind::RrtStar, PlannerKind::CarrtW}) {
+    SCOPED_TRACE(planner_name(kind));
+    auto settings = iterations(1500, 1, 3);
+    settings.profile = true;
+    const auto pb = make_integral_problem(s);
+    const auto pe = make_plane_problem(s, UnboundedIntegral{pb.objective});
+    Planner bounded(pb, kind, settings);
+    Planner every(pe, kind, settings);
+    const PlanResult rb = bounded.solve(), re = every.solve();
+    ASSERT_EQ(bounded.tree().size(), every.tree().size());
+    expect_same_trees<IntegralProblem>(bounded.tree(), every.tree());
+    EXPECT_EQ(rb.path, re.path);
+    const auto edges = [](const PlanResult& r) {
+      return r.profile.phases[static_cast<std::size_t>(Phase::EdgeCost)].items;
+    };
+    EXPECT_LT(5 * edges(rb), edges(re));
+  }
+}
+
 // The look-ahead CE_Extend (run during a fragment's insertion for the next
 // sample): on a start where CE_Extends follow each other, some are used and
 // some discarded (the next sample's nearest vertex was another), and the trees
@@ -138,8 +177,13 @@ TEST(ParallelLookAhead, IsUsedOrDiscardedWithoutChangingTheTrees) {
   }
   EXPECT_GT(used, 0u);
   EXPECT_GT(discarded, 0u);
-  // The commit split some fragment points' edge costs with the helper (P1's
-  // symmetric costs: all of a point's edges in one call), and the trees held.
+  // Plane costs bound their edges and integrate them one by one: nothing to split.
+  EXPECT_EQ(shared, 0u);
+  // A symmetric cost without a bound (as the arms' energy): every candidate edge
+  // in one call, which the commit split with the helper for some fragment
+  // points, and the trees held.
+  run(make_plane_problem(s, UnboundedIntegral{make_integral_problem(s).objective}),
+      PlannerKind::CarrtW);
   EXPECT_GT(shared, 0u);
 }
 

@@ -193,10 +193,15 @@ TEST(ChooseParent, CheapestByBoundMatchesTheStableSortWalk) {
                      [&](std::size_t a, std::size_t b) { return ref[a].total < ref[b].total; });
     std::size_t expected = n;
     double best_total = std::numeric_limits<double>::infinity();
+    // Equal exact costs go to the lowest position (so the answer does not depend
+    // on the bounds); a bound equal to the best can still tie it from below.
+    const auto beats = [&](double total, std::size_t i) {
+      return total < best_total || (total == best_total && expected < n && i < expected);
+    };
     for (const std::size_t i : ref_order) {
-      if (!(ref[i].total < best_total)) break;
+      if (!beats(ref[i].total, i)) break;
       ref_exact.push_back(i);
-      if (!(exact_of[i] < best_total)) continue;
+      if (!beats(exact_of[i], i)) continue;
       if (ref[i].valid < 0) {
         ref_checks.push_back(i);
         ref[i].valid = free_if_checked[i] ? 1 : 0;
@@ -232,6 +237,25 @@ TEST(ChooseParent, CheapestByBoundMatchesTheStableSortWalk) {
         ASSERT_TRUE(order.empty() || order == ref_order) << "trial " << trial;
         if (picks == 2) ++(order.empty() ? lazy_walks : sorted_walks);
       }
+      if (picks < 0) continue;
+      // Sorting only the candidates that can still win visits the same ones.
+      std::vector<C> part = cand;
+      std::vector<std::size_t> part_order, part_exacts, part_checks;
+      const std::size_t part_chosen = cheapest_by_bound<true>(
+          part, part_order, false, std::max(picks, 0),
+          [&](std::size_t i) {
+            part_exacts.push_back(i);
+            return exact_of[i];
+          },
+          [&](std::size_t i) {
+            part_checks.push_back(i);
+            return static_cast<bool>(free_if_checked[i]);
+          });
+      ASSERT_EQ(part_chosen, expected) << "trial " << trial << " picks " << picks;
+      ASSERT_EQ(part_exacts, ref_exact) << "trial " << trial << " picks " << picks;
+      ASSERT_EQ(part_checks, ref_checks) << "trial " << trial << " picks " << picks;
+      ASSERT_TRUE(part_order.empty());
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(part[i].total, ref[i].total);
     }
   }
   EXPECT_GT(sorted_walks, 100u) << sorted_walks;  // two visits did not end the walk

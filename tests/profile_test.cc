@@ -48,10 +48,11 @@ TEST_P(ProfileConsistency, CountsMatchStatsAndTimesFitTheWallTime) {
   EXPECT_GE(at(p, Phase::EdgeCost).items, at(p, Phase::ChooseParent).calls);
   if (GetParam() != PlannerKind::Rrt) {
     EXPECT_EQ(at(p, Phase::Near).calls, at(p, Phase::ChooseParent).calls);
-    // Choose_Parent costs an edge from x_nearest and from each near vertex other than it.
+    // Choose_Parent and rewiring cost each edge from x_nearest or a near vertex at
+    // most once, and on this costmap the edge bound rules out most of them.
     EXPECT_LE(at(p, Phase::EdgeCost).items,
               at(p, Phase::Near).items + at(p, Phase::ChooseParent).calls);
-    EXPECT_GE(at(p, Phase::EdgeCost).items, at(p, Phase::Near).items);
+    EXPECT_LT(at(p, Phase::EdgeCost).items, at(p, Phase::Near).items / 3);
   }
   // Each CE iteration samples, evaluates and selects once.
   EXPECT_EQ(at(p, Phase::CeSample).calls, at(p, Phase::CeEvaluate).calls);

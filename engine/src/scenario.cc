@@ -21,6 +21,8 @@ void PlaneScenario::prepare_rank_map() {
   rank_map = map ? kernels::make_rank_grid(map) : nullptr;
   rank_of = map;
   rank_step = map ? kernels::ranking_step(*map) : 0.0;
+  edge_bound = map ? kernels::make_integral_edge_bound(*map, kernels::kEdgeBoundTolerance)
+                   : kernels::IntegralEdgeBound{};
 }
 
 namespace {

@@ -153,6 +153,69 @@ void line_integral_exact_batch(const Grid2& map, const double* ax, const double*
   }
 }
 
+IntegralEdgeBound make_integral_edge_bound(const Grid2& g, double tolerance) {
+  IntegralEdgeBound b;
+  const double hx = g.hx(), hy = g.hy();
+  double fxx = 0, fyy = 0, fxy = 0, sum = 0, lo = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < g.rows; ++i)
+    for (std::size_t j = 0; j < g.cols; ++j) {
+      const double v = g.at(i, j);
+      sum += std::abs(v);
+      lo = std::fmin(lo, v);
+      b.max_abs = std::fmax(b.max_abs, std::abs(v));
+      if (j > 0 && j + 1 < g.cols)
+        fxx = std::fmax(fxx, std::abs(g.at(i, j + 1) - 2 * v + g.at(i, j - 1)));
+      if (i > 0 && i + 1 < g.rows)
+        fyy = std::fmax(fyy, std::abs(g.at(i + 1, j) - 2 * v + g.at(i - 1, j)));
+      if (i + 1 < g.rows && j + 1 < g.cols)
+        fxy = std::fmax(fxy, std::abs(g.at(i + 1, j + 1) - g.at(i + 1, j) - g.at(i, j + 1) + v));
+    }
+  b.min_value = lo;
+  b.xmin = g.xmin;
+  b.xmax = g.xmax;
+  b.ymin = g.ymin;
+  b.ymax = g.ymax;
+  // A slope jump at a vertical grid line is |u_x| times the x-slope's change there,
+  // at most fxx / hx; the same for rows. Both are at most curv_edge * cell.
+  b.curv_edge = std::fmax(fxx / (hx * hx), fyy / (hy * hy));
+  b.curv_xy = fxy / (hx * hy);
+  b.diagonal = planar_length(hx, hy);
+  const double rate = sum / static_cast<double>(g.rows * g.cols);
+  const double cell = std::fmin(hx, hy);
+  const double span = planar_length(g.xmax - g.xmin, g.ymax - g.ymin);
+  if (!std::isfinite(rate) || !std::isfinite(b.curv_edge) || !std::isfinite(b.curv_xy) ||
+      !std::isfinite(lo)) {
+    b.step = 0;  // never loaded (NaN or infinite values): the bound falls back to min_value
+    b.min_value = std::isfinite(lo) ? lo : 0.0;
+    return b;
+  }
+  // Error rate per metre at step s: s^2 (curv_xy / 24 + curv_edge / 8) + s curv_edge d / 8.
+  const double qa = b.curv_xy / 24 + b.curv_edge / 8, qb = b.curv_edge * b.diagonal / 8;
+  const double target = tolerance * rate;
+  double s = span;
+  if (qa > 0 || qb > 0) {
+    s = qa > 0 ? (-qb + std::sqrt(qb * qb + 4 * qa * target)) / (2 * qa) : target / qb;
+  }
+  b.step = std::clamp(s, cell, std::fmax(cell, span));
+  return b;
+}
+
+double IntegralEdgeBound::lower(const Grid2& map, const double a[2], const double b[2]) const {
+  const double dx = b[0] - a[0], dy = b[1] - a[1];
+  const double length = planar_length(dx, dy);
+  const double floor_bound = min_value * length;
+  if (!(step > 0) || length == 0.0 || !contains(a[0], a[1]) || !contains(b[0], b[1]))
+    return floor_bound;
+  const double n = std::fmax(1.0, std::ceil(length / step - 1e-9));
+  const double s = length / n;
+  double sum = 0.0;
+  for (double k = 0; k < n; k += 1.0) {
+    const double t = (k + 0.5) / n;
+    sum += map.sample(a[0] + t * dx, a[1] + t * dy);
+  }
+  return std::fmax(floor_bound, sum * s - length * error_rate(s));
+}
+
 double line_integral_midpoint(const Grid2& map, const double a[2], const double b[2],
                               std::size_t steps) {
   const double dx = b[0] - a[0], dy = b[1] - a[1];

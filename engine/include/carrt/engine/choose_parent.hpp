@@ -52,25 +52,37 @@ std::size_t first_free_by_total(std::vector<C>& cand, std::vector<std::size_t>& 
 /// bound cannot beat the best collision-free exact cost found; a visit calls
 /// exact(i) and, when that beats the best, check(i) unless cand[i].valid is
 /// known (the answer is stored). Returns the index of the cheapest free
-/// candidate, its total set to its exact cost, or cand.size() if none is.
+/// candidate (the lowest position among equal exact costs), its total set to
+/// its exact cost, or cand.size() if none is.
 /// With `order_ready`, `order` already holds the sorted order. Otherwise a
 /// tight bound ends the walk after a few visits, so minima are picked one at a
 /// time (O(n) each) and the candidates are sorted into `order` only after
 /// `picks` visits; the visits are those of a walk of the sorted order either
 /// way. `order` holds the whole sorted order on return only if it was sorted
 /// (its size is then cand.size()); otherwise it is empty.
-template <class C, class Exact, class Check>
+///
+/// With kPartition, the walk after the picks sorts only the candidates still
+/// ahead of the last visit whose bound beats the best exact cost found so far
+/// (the others cannot be visited: the best only falls), so `order` is never the
+/// whole order; the visits are the same.
+template <bool kPartition = false, class C, class Exact, class Check>
 std::size_t cheapest_by_bound(std::vector<C>& cand, std::vector<std::size_t>& order,
                               bool order_ready, int picks, Exact&& exact, Check&& check) {
   const std::size_t n = cand.size();
   std::size_t best = n;
   double best_total = std::numeric_limits<double>::infinity();
+  // Equal exact costs go to the lowest position, as in first_free_by_total, so
+  // the answer does not depend on the bounds (collinear points tie exactly: a
+  // fragment's straight run costs the same in one edge or two).
+  const auto beats = [&](double total, std::size_t i) {
+    return total < best_total || (total == best_total && best < n && i < best);
+  };
   // False once the walk is over: no later candidate's bound beats best_total.
   const auto visit = [&](std::size_t i) {
     C& cd = cand[i];
-    if (!(cd.total < best_total)) return false;
+    if (!beats(cd.total, i)) return false;
     const double total = exact(i);
-    if (!(total < best_total)) return true;
+    if (!beats(total, i)) return true;
     if (cd.valid < 0) cd.valid = check(i) ? 1 : 0;
     if (cd.valid) {
       best = i;
@@ -100,6 +112,19 @@ std::size_t cheapest_by_bound(std::vector<C>& cand, std::vector<std::size_t>& or
     }
     if (next == n || !visit(next)) return finish();
     last = next;
+  }
+  if constexpr (kPartition) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (beats(cand[i].total, i) && (last == n || cand[i].total > cand[last].total ||
+                                      (cand[i].total == cand[last].total && i > last)))
+        order.push_back(i);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return cand[a].total < cand[b].total || (cand[a].total == cand[b].total && a < b);
+    });
+    for (const std::size_t i : order)
+      if (!visit(i)) break;
+    order.clear();
+    return finish();
   }
   sort_by_total(cand, order);  // its first `picks` entries are the candidates visited
   for (std::size_t k = static_cast<std::size_t>(picks); k < n; ++k)

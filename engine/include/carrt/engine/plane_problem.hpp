@@ -28,6 +28,7 @@ struct IntegralObjective : AdditiveCost {
   double epsilon = 0.01;
   double min_cost = 0.0;   // min of the map, for the heuristic
   double rank_step = 0.0;  // the CE ranking's midpoint step (kernels::ranking_step of the map)
+  kernels::IntegralEdgeBound bound;  // edge_bound's parameters (make_integral_problem sets them)
   /// The map's finest grid spacing: the scale of the polish's moves.
   double grid_spacing() const { return std::min(map->hx(), map->hy()); }
 
@@ -37,6 +38,32 @@ struct IntegralObjective : AdditiveCost {
   }
   Cost heuristic(const Point2& a, const Point2& b) const {
     return {(min_cost + epsilon) * kernels::planar_length(b[0] - a[0], b[1] - a[1])};
+  }
+  /// A lower bound of motion_cost(a, b) (kernels::IntegralEdgeBound; min_cost *
+  /// length where the bound was not prepared). Choose_Parent and rewiring
+  /// integrate exactly only the edges it cannot rule out, and still choose the
+  /// cheapest candidate and make the same rewires.
+  Cost edge_bound(const Point2& a, const Point2& b) const {
+    return {bound.lower(*map, a.data(), b.data()) +
+            epsilon * kernels::planar_length(b[0] - a[0], b[1] - a[1])};
+  }
+  /// edge_bound(from[i], to) for i < n, several per SIMD batch (on the ranking
+  /// copy, so not the same bits as edge_bound; both are lower bounds).
+  void edge_bounds_to(const Point2* const* from, std::size_t n, const Point2& to,
+                      double* out) const {
+    constexpr std::size_t kChunk = 64;
+    std::array<double, kChunk> ax, ay;
+    for (std::size_t base = 0; base < n; base += kChunk) {
+      const std::size_t c = std::min(kChunk, n - base);
+      for (std::size_t i = 0; i < c; ++i) {
+        ax[i] = (*from[base + i])[0];
+        ay[i] = (*from[base + i])[1];
+      }
+      kernels::integral_edge_bounds(bound, *rank_map, ax.data(), ay.data(), to[0], to[1], c,
+                                    out + base);
+      for (std::size_t i = 0; i < c; ++i)
+        out[base + i] += epsilon * kernels::planar_length(to[0] - ax[i], to[1] - ay[i]);
+    }
   }
   /// Exact costs of the segments from[i] -> to, several per SIMD batch.
   void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to,
@@ -248,7 +275,10 @@ inline IntegralProblem make_integral_problem(const PlaneScenario& s) {
   o.rank_map = rank_grid_of(s);
   o.epsilon = s.epsilon;
   o.min_cost = s.map->min_value();
-  o.rank_step = s.rank_map && s.rank_of == s.map ? s.rank_step : kernels::ranking_step(*s.map);
+  const bool prepared = s.rank_map && s.rank_of == s.map;
+  o.rank_step = prepared ? s.rank_step : kernels::ranking_step(*s.map);
+  o.bound = prepared ? s.edge_bound
+                     : kernels::make_integral_edge_bound(*s.map, kernels::kEdgeBoundTolerance);
   return make_plane_problem(s, std::move(o));
 }
 

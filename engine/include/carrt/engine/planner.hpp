@@ -103,6 +103,17 @@ struct CeBlockLayout {
 template <PlanningProblem Problem>
 class Planner {
  public:
+  /// Choose_Parent and rewiring integrate exactly only the edges a lower bound
+  /// cannot rule out: always for direction-dependent costs, whose edges go one
+  /// by one anyway, and for symmetric ones with an edge_bound (P1's certified
+  /// midpoint bound, several times cheaper than the exact edge: about one
+  /// candidate in ten needs its exact edge there). Symmetric costs without one
+  /// (the arms) integrate every candidate edge in SIMD batches.
+  static constexpr bool kBoundedEdges =
+      !Problem::Objective::kSymmetric ||
+      requires(const typename Problem::Objective& o, const typename Problem::State& s) {
+    o.edge_bound(s, s);
+  };
   static constexpr int D = Problem::kDim;
   using State = typename Problem::State;
   using Tree = TreeArena<D>;
@@ -260,6 +271,7 @@ class Planner {
     signed char valid;  // -1 unknown, 0 colliding, 1 free
     double d2 = 0;      // squared distance to x_new (kept from a speculation's Near query)
     double key = kUnknown;  // the objective's bound_key of the position, where it has one
+    double lb = kUnknown;   // heuristic(position, x_new) once computed (symmetric bounded costs)
   };
 
   /// Buffers of one Choose_Parent / rewiring pass (one per speculation slot and one for the
@@ -720,6 +732,13 @@ class Planner {
         auto scope = c.prof.scope(Phase::EdgeCost, 1);
         cd.rev = edge_cost(x_new, *cd.p);
         e = cd.rev;
+      } else if constexpr (kBoundedEdges) {
+        if (!(c_new + edge_lower(cd, x_new, k_new) < cd.cost)) continue;
+        if (std::isnan(cd.edge)) {
+          auto scope = c.prof.scope(Phase::EdgeCost, 1);
+          cd.edge = edge_cost(*cd.p, x_new);  // the direction Choose_Parent integrates
+        }
+        e = cd.edge;
       }
       if (!(c_new + e < cd.cost)) continue;
       if (cd.valid < 0) cd.valid = collision_free(c, x_new, *cd.p) ? 1 : 0;
@@ -1201,10 +1220,10 @@ class Planner {
   /// collision-free candidate, or c.s.cand.size() if there is none. Known edge
   /// costs and checks are reused. c.s.cand keeps every candidate for rewiring.
   std::size_t choose_parent(Ctx& c, const State& x_new) {
-    if constexpr (Problem::Objective::kSymmetric) {
-      return choose_parent_all_edges(c, x_new);
-    } else {
+    if constexpr (kBoundedEdges) {
       return choose_parent_bounded(c, x_new);
+    } else {
+      return choose_parent_all_edges(c, x_new);
     }
   }
 
@@ -1280,6 +1299,38 @@ class Planner {
   /// 0.3-0.4 % got to the sort.
   static constexpr int kPicksBeforeSort = 4;
 
+  /// The bounds of the candidates' edges that are neither known nor bounded yet,
+  /// in SIMD batches where the objective has them.
+  void bound_edges(Ctx& c, const State& x_new) {
+    if constexpr (requires {
+                    problem_.objective.edge_bounds_to(nullptr, std::size_t{}, x_new, nullptr);
+                  }) {
+      auto& cand = c.s.cand;
+      auto& unknown = c.s.unknown;
+      unknown.clear();
+      for (std::size_t i = 0; i < cand.size(); ++i)
+        if (std::isnan(cand[i].edge) && std::isnan(cand[i].lb)) unknown.push_back(i);
+      if (unknown.empty()) return;
+      auto& from_pos = c.s.from_pos;
+      auto& edges = c.s.edges;
+      from_pos.resize(unknown.size());
+      edges.resize(unknown.size());
+      for (std::size_t k = 0; k < unknown.size(); ++k) from_pos[k] = cand[unknown[k]].p;
+      problem_.objective.edge_bounds_to(from_pos.data(), unknown.size(), x_new, edges.data());
+      for (std::size_t k = 0; k < unknown.size(); ++k) cand[unknown[k]].lb = edges[k];
+    }
+  }
+  /// A lower bound of candidate cd's edge J(Line(cd, x_new)): its exact edge when
+  /// known, else the bound (symmetric costs keep it: rewiring reads it again).
+  double edge_lower(Candidate& cd, const State& x_new, [[maybe_unused]] double k_new) const {
+    if constexpr (Problem::Objective::kSymmetric) {
+      if (!std::isnan(cd.edge)) return cd.edge;
+      if (std::isnan(cd.lb)) cd.lb = heuristic(*cd.p, x_new);
+      return cd.lb;
+    } else {
+      return heuristic(*cd.p, key_of(cd), x_new, k_new);
+    }
+  }
   /// For a direction-dependent cost (mechanical work): candidates in increasing
   /// order of Cost(u) + heuristic(u, x_new), a lower bound of their cost-to-come
   /// through u; the exact edge is integrated only while that bound can still beat
@@ -1287,12 +1338,14 @@ class Planner {
   std::size_t choose_parent_bounded(Ctx& c, const State& x_new) {
     auto& cand = c.s.cand;
     const double k_new = bound_key(x_new);
-    for (auto& cd : cand) cd.total = cd.cost + heuristic(*cd.p, key_of(cd), x_new, k_new);
+    if constexpr (Problem::Objective::kSymmetric) bound_edges(c, x_new);
+    for (auto& cd : cand) cd.total = cd.cost + edge_lower(cd, x_new, k_new);
     // gather_candidates may have derived the sorted order from the speculation's.
     const bool order_ready = c.s.order_ready;
     c.s.order_ready = false;
-    return cheapest_by_bound(
-        cand, c.s.order, order_ready, kBoundedPicks,
+    constexpr bool kSymmetric = Problem::Objective::kSymmetric;
+    return cheapest_by_bound<kSymmetric>(
+        cand, c.s.order, order_ready, kSymmetric ? kSymmetricPicks : kBoundedPicks,
         [&](std::size_t i) {
           Candidate& cd = cand[i];
           if (std::isnan(cd.edge)) {
@@ -1308,6 +1361,9 @@ class Planner {
   /// p2-hill: 134k exact edges in 57.6k iterations, rewiring's included), and
   /// sorting every candidate took 22 % of an rrtstar solve there (perf).
   static constexpr int kBoundedPicks = 8;
+  /// The same for a symmetric cost's midpoint bound: after the first visit only
+  /// about one candidate in ten can still beat it, and those are sorted alone.
+  static constexpr int kSymmetricPicks = 1;
 
   /// Lines 10-23 of Algorithm 3 (into_t) or 5-10 of Algorithm 4.
   void rewire(Ctx& c, std::uint32_t v, std::size_t chosen, bool into_t) {
@@ -1328,6 +1384,13 @@ class Planner {
           cd.rev = edge_cost(x_new, tree_.pos[cd.v]);
         }
         e = cd.rev;
+      } else if constexpr (kBoundedEdges) {
+        if (!(c_v + edge_lower(cd, x_new, k_v) < c_u)) continue;
+        if (std::isnan(cd.edge)) {
+          auto scope = c.prof.scope(Phase::EdgeCost, 1);
+          cd.edge = edge_cost(tree_.pos[cd.v], x_new);  // the direction Choose_Parent integrates
+        }
+        e = cd.edge;
       }
       if (!(c_v + e < c_u)) continue;
       if (cd.valid < 0) cd.valid = collision_free(c, x_new, tree_.pos[cd.v]) ? 1 : 0;

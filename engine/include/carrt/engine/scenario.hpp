@@ -48,6 +48,7 @@ struct PlaneScenario {
   std::shared_ptr<const kernels::RankGrid2> rank_map;
   std::shared_ptr<const kernels::Grid2> rank_of;
   double rank_step = 0.0;  // kernels::ranking_step of rank_of (integral costs rank with it)
+  kernels::IntegralEdgeBound edge_bound;  // of rank_of (integral costs bound their edges with it)
 
   /// Throws InputError naming the problem (bounds, start/goal placement, map values).
   /// O(obstacles + map cells); thread-safe (const).

@@ -104,7 +104,8 @@ struct WorkPolylineCost {
 
 namespace detail {
 inline double steps_for(double len, double max_step) {
-  return std::fmax(1.0, std::ceil(len / max_step - 1e-9));
+  const double k = std::ceil(len / max_step - 1e-9);
+  return k > 1.0 ? k : 1.0;  // std::fmax(1, k) (NaN gives 1), inline: fmax is a libm call here
 }
 }  // namespace detail
 
@@ -161,6 +162,47 @@ void polyline_costs_batch(const Model& model, const double* const* pts, std::siz
   alignas(64) std::array<double, kLanes> o{};
   simd::store(total, o.data());
   for (std::size_t l = 0; l < count; ++l) out[l] = o[l];
+}
+
+/// IntegralEdgeBound::lower for the segments (ax[i], ay[i]) -> (bx, by), i < n,
+/// several per SIMD batch: the midpoint sums come from polyline_costs_batch on
+/// the map's ranking copy `rank`, whose lookups differ from the map's by at most
+/// 2^-23 of its largest |value| (PairGrid2), so the margin grows by that much.
+inline void integral_edge_bounds(const IntegralEdgeBound& eb, const RankGrid2& rank,
+                                 const double* ax, const double* ay, double bx, double by,
+                                 std::size_t n, double* out) {
+  const IntegralPolylineCost model{&rank, 0.0, eb.step};
+  const bool b_inside = eb.contains(bx, by);
+  std::array<double, 4 * simd::kLanes> pts{};
+  std::array<const double*, simd::kLanes> lane{};
+  std::array<double, simd::kLanes> sums{};
+  std::array<std::size_t, simd::kLanes> which{};
+  for (std::size_t base = 0; base < n;) {
+    std::size_t count = 0;
+    for (; base < n && count < simd::kLanes; ++base) {
+      const double length = planar_length(bx - ax[base], by - ay[base]);
+      out[base] = eb.min_value * length;
+      if (!(eb.step > 0) || length == 0.0 || !b_inside || !eb.contains(ax[base], ay[base]))
+        continue;
+      double* q = pts.data() + 4 * count;
+      q[0] = ax[base];
+      q[1] = ay[base];
+      q[2] = bx;
+      q[3] = by;
+      lane[count] = q;
+      which[count++] = base;
+    }
+    if (count == 0) continue;
+    polyline_costs_batch(model, lane.data(), count, 2, sums.data());
+    for (std::size_t l = 0; l < count; ++l) {
+      const std::size_t i = which[l];
+      const double length = planar_length(bx - ax[i], by - ay[i]);
+      const double s = length / detail::steps_for(length, eb.step);
+      const double slack = length * (eb.error_rate(s) + 0x1p-21 * eb.max_abs);
+      const double midpoint = sums[l] - slack;
+      if (midpoint > out[i]) out[i] = midpoint;
+    }
+  }
 }
 
 }  // namespace carrt::kernels

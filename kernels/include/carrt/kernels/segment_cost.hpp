@@ -26,6 +26,51 @@ void line_integral_exact_batch(const Grid2& map, const double* ax, const double*
 double line_integral_midpoint(const Grid2& map, const double a[2], const double b[2],
                               std::size_t steps);
 
+/// A certified lower bound of line_integral_exact, several times cheaper: the
+/// midpoint rule with steps of at most `step` minus its worst-case error on this
+/// map. Along a line at unit speed the bilinear map g is quadratic inside each
+/// cell, with |g''| <= curv_xy (the largest |f_xy| of a cell), and its slope
+/// jumps at each grid line it crosses, by at most curv_edge times the cell
+/// (curv_edge = max(|f_xx|, |f_yy|) from the grid's second differences). The
+/// midpoint rule's Peano kernel is at most s^2/8 on a step of length s and
+/// integrates to s^3/24, and a step crosses at most s/h + 1 lines of each
+/// family, so a step errs by at most curv_xy s^3/24 + curv_edge s^2 (s + d)/8
+/// (d: the cell's diagonal). Choose_Parent and rewiring integrate exactly only
+/// the edges this bound cannot rule out (on the shared P1 maps: 0.44-0.52 m
+/// steps, a worst error of 1 % of the map's mean value per metre). Threading:
+/// immutable after make_integral_edge_bound, so any number of threads may use it.
+struct IntegralEdgeBound {
+  double step = 0;       // midpoint step (0: not prepared; lower() then gives min_value * length)
+  double curv_xy = 0;    // max |f_xy| over the cells
+  double curv_edge = 0;  // max(|f_xx|, |f_yy|) over the grid's second differences
+  double diagonal = 0;   // a cell's diagonal
+  double min_value = 0;  // smallest grid value: the bound never falls below min_value * length
+  double max_abs = 0;    // largest |grid value|, for the rounding margin
+  // The grid's bounds: outside them the edge clamp adds kinks the error does not cover.
+  double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
+
+  /// A lower bound of line_integral_exact(map, a, b) (without epsilon * length).
+  double lower(const Grid2& map, const double a[2], const double b[2]) const;
+  /// The midpoint rule's worst error per metre with steps of length s, plus the
+  /// rounding margin of the sums (far below 1e-9 of the largest value per metre).
+  double error_rate(double s) const {
+    return s * s * (curv_xy / 24 + curv_edge / 8) + s * curv_edge * diagonal / 8 + 1e-9 * max_abs;
+  }
+  bool contains(double x, double y) const {
+    return x >= xmin && x <= xmax && y >= ymin && y <= ymax;
+  }
+};
+
+/// The share of a map's mean |value| per metre that IntegralEdgeBound's error may
+/// reach: a tighter bound takes more lookups, a looser one leaves more edges to
+/// integrate exactly.
+inline constexpr double kEdgeBoundTolerance = 0.01;
+
+/// The bound's parameters for `map`, its step the longest whose error rate per
+/// metre stays within `tolerance` of the map's mean |value| (at least one cell, at
+/// most the map's diagonal). O(cells), once per map.
+IntegralEdgeBound make_integral_edge_bound(const Grid2& map, double tolerance);
+
 /// Parameters of the mechanical-work criterion (paper eqs. 6-8).
 struct MechanicalWorkParams {
   double mass = 9.0;       // kg
