@@ -1331,10 +1331,12 @@ class Planner {
       return heuristic(*cd.p, key_of(cd), x_new, k_new);
     }
   }
-  /// For a direction-dependent cost (mechanical work): candidates in increasing
-  /// order of Cost(u) + heuristic(u, x_new), a lower bound of their cost-to-come
-  /// through u; the exact edge is integrated only while that bound can still beat
-  /// the best free candidate found, so the result equals the exhaustive minimum.
+  /// For costs with an edge bound (kBoundedEdges: mechanical work, P1's integral):
+  /// candidates in increasing order of Cost(u) + a lower bound of the edge (the
+  /// exact edge where known), a lower bound of their cost-to-come through u; the
+  /// exact edge is integrated only while that bound can still beat the best free
+  /// candidate found, so the result equals the exhaustive minimum (ties to the
+  /// lowest position).
   std::size_t choose_parent_bounded(Ctx& c, const State& x_new) {
     auto& cand = c.s.cand;
     const double k_new = bound_key(x_new);
