@@ -417,7 +417,7 @@ TEST(EdgeBound, StaysBelowTheExactIntegralWithinItsErrorRate) {
         const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
         ASSERT_LE(scalar, exact) << a[0] << " " << a[1] << " -> " << b[0] << " " << b[1];
         ASSERT_LE(batch[k], exact) << a[0] << " " << a[1] << " -> " << b[0] << " " << b[1];
-        EXPECT_GE(scalar, eb.min_value * len * (1 - 1e-12));
+        EXPECT_GE(scalar, eb.floor_rate() * len * (1 - 1e-12));
         if (len > 0.5) worst_gap = std::max(worst_gap, (exact - scalar) / (len * mean));
       }
     }
@@ -432,13 +432,13 @@ TEST(EdgeBound, StaysBelowTheExactIntegralWithinItsErrorRate) {
   const Grid2 g = sines(10.0);
   const IntegralEdgeBound eb = make_integral_edge_bound(g, kEdgeBoundTolerance);
   const double out[] = {-16, 0}, in[] = {3, 2};
-  EXPECT_EQ(eb.lower(g, out, in), eb.min_value * std::hypot(19.0, 2.0));
+  EXPECT_DOUBLE_EQ(eb.lower(g, out, in), eb.floor_rate() * std::hypot(19.0, 2.0));
   Grid2 bad = g;
   bad.values[7] = std::numeric_limits<double>::quiet_NaN();
   const IntegralEdgeBound nan_bound = make_integral_edge_bound(bad, kEdgeBoundTolerance);
   EXPECT_EQ(nan_bound.step, 0.0);
   const double p[] = {0, 0}, q[] = {3, 4};
-  EXPECT_EQ(nan_bound.lower(bad, p, q), nan_bound.min_value * 5.0);
+  EXPECT_DOUBLE_EQ(nan_bound.lower(bad, p, q), nan_bound.floor_rate() * 5.0);
 }
 
 // ranking_step's promise: on any line the midpoint rule at that step is within

@@ -187,6 +187,7 @@ IntegralEdgeBound make_integral_edge_bound(const Grid2& g, double tolerance) {
       !std::isfinite(lo)) {
     b.step = 0;  // never loaded (NaN or infinite values): the bound falls back to min_value
     b.min_value = std::isfinite(lo) ? lo : 0.0;
+    b.max_abs = 0.0;  // a finite floor_rate(): an infinite one times a zero length is NaN
     return b;
   }
   // Error rate per metre at step s: s^2 (curv_xy / 24 + curv_edge / 8) + s curv_edge d / 8.
@@ -203,7 +204,7 @@ IntegralEdgeBound make_integral_edge_bound(const Grid2& g, double tolerance) {
 double IntegralEdgeBound::lower(const Grid2& map, const double a[2], const double b[2]) const {
   const double dx = b[0] - a[0], dy = b[1] - a[1];
   const double length = planar_length(dx, dy);
-  const double floor_bound = min_value * length;
+  const double floor_bound = floor_rate() * length;
   if (!(step > 0) || length == 0.0 || !contains(a[0], a[1]) || !contains(b[0], b[1]))
     return floor_bound;
   const double n = std::fmax(1.0, std::ceil(length / step - 1e-9));

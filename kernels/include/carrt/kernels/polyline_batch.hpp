@@ -181,7 +181,7 @@ inline void integral_edge_bounds(const IntegralEdgeBound& eb, const RankGrid2& r
     std::size_t count = 0;
     for (; base < n && count < simd::kLanes; ++base) {
       const double length = planar_length(bx - ax[base], by - ay[base]);
-      out[base] = eb.min_value * length;
+      out[base] = eb.floor_rate() * length;
       if (!(eb.step > 0) || length == 0.0 || !b_inside || !eb.contains(ax[base], ay[base]))
         continue;
       double* q = pts.data() + 4 * count;

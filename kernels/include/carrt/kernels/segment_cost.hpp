@@ -40,11 +40,11 @@ double line_integral_midpoint(const Grid2& map, const double a[2], const double 
 /// steps, a worst error of 1 % of the map's mean value per metre). Threading:
 /// immutable after make_integral_edge_bound, so any number of threads may use it.
 struct IntegralEdgeBound {
-  double step = 0;       // midpoint step (0: not prepared; lower() then gives min_value * length)
-  double curv_xy = 0;    // max |f_xy| over the cells
+  double step = 0;     // midpoint step (0: not prepared; lower() then gives floor_rate() * length)
+  double curv_xy = 0;  // max |f_xy| over the cells
   double curv_edge = 0;  // max(|f_xx|, |f_yy|) over the grid's second differences
   double diagonal = 0;   // a cell's diagonal
-  double min_value = 0;  // smallest grid value: the bound never falls below min_value * length
+  double min_value = 0;  // smallest grid value: the bound is never below floor_rate() * length
   double max_abs = 0;    // largest |grid value|, for the rounding margin
   // The grid's bounds: outside them the edge clamp adds kinks the error does not cover.
   double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
@@ -56,6 +56,10 @@ struct IntegralEdgeBound {
   double error_rate(double s) const {
     return s * s * (curv_xy / 24 + curv_edge / 8) + s * curv_edge * diagonal / 8 + 1e-9 * max_abs;
   }
+  /// The bound everywhere: min_value per metre less the rounding margin (the
+  /// exact kernel sums its cells' pieces, which can land an ulp below
+  /// min_value * length on a constant stretch).
+  double floor_rate() const { return min_value - 1e-9 * max_abs; }
   bool contains(double x, double y) const {
     return x >= xmin && x <= xmax && y >= ymin && y <= ymax;
   }
