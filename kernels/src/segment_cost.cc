@@ -156,20 +156,9 @@ void line_integral_exact_batch(const Grid2& map, const double* ax, const double*
 IntegralEdgeBound make_integral_edge_bound(const Grid2& g, double tolerance) {
   IntegralEdgeBound b;
   const double hx = g.hx(), hy = g.hy();
-  double fxx = 0, fyy = 0, fxy = 0, sum = 0, lo = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < g.rows; ++i)
-    for (std::size_t j = 0; j < g.cols; ++j) {
-      const double v = g.at(i, j);
-      sum += std::abs(v);
-      lo = std::fmin(lo, v);
-      b.max_abs = std::fmax(b.max_abs, std::abs(v));
-      if (j > 0 && j + 1 < g.cols)
-        fxx = std::fmax(fxx, std::abs(g.at(i, j + 1) - 2 * v + g.at(i, j - 1)));
-      if (i > 0 && i + 1 < g.rows)
-        fyy = std::fmax(fyy, std::abs(g.at(i + 1, j) - 2 * v + g.at(i - 1, j)));
-      if (i + 1 < g.rows && j + 1 < g.cols)
-        fxy = std::fmax(fxy, std::abs(g.at(i + 1, j + 1) - g.at(i + 1, j) - g.at(i, j + 1) + v));
-    }
+  const GridCurvature k = grid_curvature(g);
+  const double lo = k.min_value, fxx = k.fxx, fyy = k.fyy, fxy = k.fxy;
+  b.max_abs = k.max_abs;
   b.min_value = lo;
   b.xmin = g.xmin;
   b.xmax = g.xmax;
@@ -180,7 +169,7 @@ IntegralEdgeBound make_integral_edge_bound(const Grid2& g, double tolerance) {
   b.curv_edge = std::fmax(fxx / (hx * hx), fyy / (hy * hy));
   b.curv_xy = fxy / (hx * hy);
   b.diagonal = planar_length(hx, hy);
-  const double rate = sum / static_cast<double>(g.rows * g.cols);
+  const double rate = k.mean_abs;
   const double cell = std::fmin(hx, hy);
   const double span = planar_length(g.xmax - g.xmin, g.ymax - g.ymin);
   if (!std::isfinite(rate) || !std::isfinite(b.curv_edge) || !std::isfinite(b.curv_xy) ||
@@ -207,14 +196,11 @@ double IntegralEdgeBound::lower(const Grid2& map, const double a[2], const doubl
   const double floor_bound = floor_rate() * length;
   if (!(step > 0) || length == 0.0 || !contains(a[0], a[1]) || !contains(b[0], b[1]))
     return floor_bound;
+  // The step count of polyline_costs_batch (detail::steps_for), which the batch form uses.
   const double n = std::fmax(1.0, std::ceil(length / step - 1e-9));
   const double s = length / n;
-  double sum = 0.0;
-  for (double k = 0; k < n; k += 1.0) {
-    const double t = (k + 0.5) / n;
-    sum += map.sample(a[0] + t * dx, a[1] + t * dy);
-  }
-  return std::fmax(floor_bound, sum * s - length * error_rate(s));
+  return std::fmax(floor_bound, line_integral_midpoint(map, a, b, static_cast<std::size_t>(n)) -
+                                    length * error_rate(s));
 }
 
 double line_integral_midpoint(const Grid2& map, const double a[2], const double b[2],

@@ -51,7 +51,27 @@ struct IntegralObjective : AdditiveCost {
   /// copy, so not the same bits as edge_bound; both are lower bounds).
   void edge_bounds_to(const Point2* const* from, std::size_t n, const Point2& to,
                       double* out) const {
-    constexpr std::size_t kChunk = 64;
+    in_chunks(from, n, to, out, [&](const double* ax, const double* ay, std::size_t c, double* o) {
+      kernels::integral_edge_bounds(bound, *rank_map, ax, ay, to[0], to[1], c, o);
+    });
+  }
+  /// Exact costs of the segments from[i] -> to, several per SIMD batch.
+  void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to,
+                       double* out) const {
+    std::array<double, kChunk> bx, by;
+    bx.fill(to[0]);
+    by.fill(to[1]);
+    in_chunks(from, n, to, out, [&](const double* ax, const double* ay, std::size_t c, double* o) {
+      kernels::line_integral_exact_batch(*map, ax, ay, bx.data(), by.data(), c, o);
+    });
+  }
+  /// Segments from[i] -> to in chunks of kChunk on stack buffers (no allocation
+  /// per Choose_Parent): f(ax, ay, count, out) fills the integrals of a chunk,
+  /// epsilon * length is added here.
+  static constexpr std::size_t kChunk = 64;
+  template <class F>
+  void in_chunks(const Point2* const* from, std::size_t n, const Point2& to, double* out,
+                 F&& f) const {
     std::array<double, kChunk> ax, ay;
     for (std::size_t base = 0; base < n; base += kChunk) {
       const std::size_t c = std::min(kChunk, n - base);
@@ -59,27 +79,7 @@ struct IntegralObjective : AdditiveCost {
         ax[i] = (*from[base + i])[0];
         ay[i] = (*from[base + i])[1];
       }
-      kernels::integral_edge_bounds(bound, *rank_map, ax.data(), ay.data(), to[0], to[1], c,
-                                    out + base);
-      for (std::size_t i = 0; i < c; ++i)
-        out[base + i] += epsilon * kernels::planar_length(to[0] - ax[i], to[1] - ay[i]);
-    }
-  }
-  /// Exact costs of the segments from[i] -> to, several per SIMD batch.
-  void motion_costs_to(const Point2* const* from, std::size_t n, const Point2& to,
-                       double* out) const {
-    constexpr std::size_t kChunk = 64;  // stack buffers: no allocation per Choose_Parent
-    std::array<double, kChunk> ax, ay, bx, by;
-    bx.fill(to[0]);
-    by.fill(to[1]);
-    for (std::size_t base = 0; base < n; base += kChunk) {
-      const std::size_t c = std::min(kChunk, n - base);
-      for (std::size_t i = 0; i < c; ++i) {
-        ax[i] = (*from[base + i])[0];
-        ay[i] = (*from[base + i])[1];
-      }
-      kernels::line_integral_exact_batch(*map, ax.data(), ay.data(), bx.data(), by.data(), c,
-                                         out + base);
+      f(ax.data(), ay.data(), c, out + base);
       for (std::size_t i = 0; i < c; ++i)
         out[base + i] += epsilon * kernels::planar_length(to[0] - ax[i], to[1] - ay[i]);
     }

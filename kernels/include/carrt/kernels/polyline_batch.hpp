@@ -39,20 +39,9 @@ inline constexpr double kRankingTolerance = 0.01;
 inline double ranking_step(const Grid2& g, double tolerance = kRankingTolerance) {
   const double hx = g.hx(), hy = g.hy(), cell = std::min(hx, hy);
   const double diagonal = planar_length(g.xmax - g.xmin, g.ymax - g.ymin);
-  double fxx = 0, fyy = 0, fxy = 0, sum = 0;
-  for (std::size_t i = 0; i < g.rows; ++i)
-    for (std::size_t j = 0; j < g.cols; ++j) {
-      const double v = g.at(i, j);
-      sum += std::abs(v);
-      if (j > 0 && j + 1 < g.cols)
-        fxx = std::fmax(fxx, std::abs(g.at(i, j + 1) - 2 * v + g.at(i, j - 1)));
-      if (i > 0 && i + 1 < g.rows)
-        fyy = std::fmax(fyy, std::abs(g.at(i + 1, j) - 2 * v + g.at(i - 1, j)));
-      if (i + 1 < g.rows && j + 1 < g.cols)
-        fxy = std::fmax(fxy, std::abs(g.at(i + 1, j + 1) - g.at(i + 1, j) - g.at(i, j + 1) + v));
-    }
-  const double curvature = std::fmax(fxx / (hx * hx), fyy / (hy * hy)) + fxy / (hx * hy);
-  const double rate = sum / static_cast<double>(g.rows * g.cols);
+  const GridCurvature k = grid_curvature(g);
+  const double curvature = std::fmax(k.fxx / (hx * hx), k.fyy / (hy * hy)) + k.fxy / (hx * hy);
+  const double rate = k.mean_abs;
   // A map no loader accepts (NaN or infinite values) gets the finest step.
   if (!std::isfinite(rate) || !std::isfinite(curvature)) return cell;
   if (!(curvature > 0)) return std::fmax(cell, diagonal);
@@ -175,7 +164,7 @@ inline void integral_edge_bounds(const IntegralEdgeBound& eb, const RankGrid2& r
   const bool b_inside = eb.contains(bx, by);
   std::array<double, 4 * simd::kLanes> pts{};
   std::array<const double*, simd::kLanes> lane{};
-  std::array<double, simd::kLanes> sums{};
+  std::array<double, simd::kLanes> sums{}, lengths{};
   std::array<std::size_t, simd::kLanes> which{};
   for (std::size_t base = 0; base < n;) {
     std::size_t count = 0;
@@ -190,13 +179,14 @@ inline void integral_edge_bounds(const IntegralEdgeBound& eb, const RankGrid2& r
       q[2] = bx;
       q[3] = by;
       lane[count] = q;
+      lengths[count] = length;
       which[count++] = base;
     }
     if (count == 0) continue;
     polyline_costs_batch(model, lane.data(), count, 2, sums.data());
     for (std::size_t l = 0; l < count; ++l) {
       const std::size_t i = which[l];
-      const double length = planar_length(bx - ax[i], by - ay[i]);
+      const double length = lengths[l];
       const double s = length / detail::steps_for(length, eb.step);
       const double slack = length * (eb.error_rate(s) + 0x1p-21 * eb.max_abs);
       const double midpoint = sums[l] - slack;

@@ -3,6 +3,7 @@
 // 2-D problems goes through these functions.
 #include <cmath>
 #include <cstddef>
+#include <limits>
 
 #include "carrt/kernels/grid.hpp"
 #include "carrt/kernels/simd.hpp"
@@ -25,6 +26,36 @@ void line_integral_exact_batch(const Grid2& map, const double* ax, const double*
 /// (used by tests and benchmarks, not by the planners).
 double line_integral_midpoint(const Grid2& map, const double a[2], const double b[2],
                               std::size_t steps);
+
+/// One pass over a grid's values: the largest second differences along rows
+/// (fxx) and columns (fyy), the largest cross difference of a cell (fxy), all in
+/// value units (not divided by the spacing), and the mean, smallest and largest
+/// |value|. The CE ranking step and the edge bound read the map's curvature here.
+struct GridCurvature {
+  double fxx = 0, fyy = 0, fxy = 0;
+  double mean_abs = 0, min_value = 0, max_abs = 0;
+};
+inline GridCurvature grid_curvature(const Grid2& g) {
+  GridCurvature c;
+  double sum = 0, lo = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < g.rows; ++i)
+    for (std::size_t j = 0; j < g.cols; ++j) {
+      const double v = g.at(i, j);
+      sum += std::abs(v);
+      lo = std::fmin(lo, v);
+      c.max_abs = std::fmax(c.max_abs, std::abs(v));
+      if (j > 0 && j + 1 < g.cols)
+        c.fxx = std::fmax(c.fxx, std::abs(g.at(i, j + 1) - 2 * v + g.at(i, j - 1)));
+      if (i > 0 && i + 1 < g.rows)
+        c.fyy = std::fmax(c.fyy, std::abs(g.at(i + 1, j) - 2 * v + g.at(i - 1, j)));
+      if (i + 1 < g.rows && j + 1 < g.cols)
+        c.fxy =
+            std::fmax(c.fxy, std::abs(g.at(i + 1, j + 1) - g.at(i + 1, j) - g.at(i, j + 1) + v));
+    }
+  c.mean_abs = sum / static_cast<double>(g.rows * g.cols);
+  c.min_value = lo;
+  return c;
+}
 
 /// A certified lower bound of line_integral_exact, several times cheaper: the
 /// midpoint rule with steps of at most `step` minus its worst-case error on this
