@@ -32,8 +32,12 @@ std::size_t first_free_by_total(std::vector<C>& cand, std::vector<std::size_t>& 
   const std::size_t n = cand.size();
   for (int pick = 0; pick < picks; ++pick) {
     std::size_t best = n;
+    double best_total = 0;  // in a register, as in cheapest_by_bound
     for (std::size_t i = 0; i < n; ++i)
-      if (cand[i].valid != 0 && (best == n || cand[i].total < cand[best].total)) best = i;
+      if (cand[i].valid != 0 && (best == n || cand[i].total < best_total)) {
+        best = i;
+        best_total = cand[i].total;
+      }
     if (best == n) return n;
     if (cand[best].valid < 0) cand[best].valid = check(best) ? 1 : 0;
     if (cand[best].valid) return best;
@@ -103,12 +107,18 @@ std::size_t cheapest_by_bound(std::vector<C>& cand, std::vector<std::size_t>& or
   // The next candidate in (total, position) order after the one visited last.
   std::size_t last = n;
   for (int pick = 0; pick < picks; ++pick) {
+    // The totals compared against stay in registers: reloading cand[next].total
+    // chained each step's compare to the previous step's load (perf).
+    const double last_total = last < n ? cand[last].total : 0.0;
     std::size_t next = n;
+    double next_total = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < n; ++i) {
-      if (last < n &&
-          !(cand[i].total > cand[last].total || (cand[i].total == cand[last].total && i > last)))
-        continue;
-      if (next == n || cand[i].total < cand[next].total) next = i;
+      const double t = cand[i].total;
+      if (last < n && !(t > last_total || (t == last_total && i > last))) continue;
+      if (next == n || t < next_total) {
+        next = i;
+        next_total = t;
+      }
     }
     if (next == n || !visit(next)) return finish();
     last = next;

@@ -1185,22 +1185,27 @@ class Planner {
         cand[k++] = {u, &tree_.pos[u], tree_.cost[u], kUnknown, 0, kUnknown, -1};
       };
       for (std::size_t i = 1; i < memo->cand.size(); ++i) {
-        Candidate cd = memo->cand[i];
+        const Candidate& from = memo->cand[i];
         // x_new is the memo's point, so its distances hold; the frozen costs
         // still hold unless a commit of this round changed them. Neither read
         // touches the live arrays, whose lines the speculating worker pulled
         // into its own cache.
-        const double d2 = cd.d2;
+        const double d2 = from.d2;
         if (!(d2 < r2)) continue;
         // Equal distances: frozen ids are smaller than this round's.
         while (f < fresh.size() && fresh[f].first < d2) push_fresh();
+        // Copied whole into its slot, then two fields overwritten: changing a
+        // local copy first made the whole-record move read back two fresh
+        // 8-byte stores (a store-forwarding stall, 3/4 of this function in perf).
+        Candidate& cd = cand[k];
+        cd = from;
         cd.p = &tree_.pos[cd.v];
-        cd.cost = live_cost(cd);
+        cd.cost = live_cost(from);
         if constexpr (kReuseOrder) {
-          same_costs &= cd.cost == memo->cand[i].cost;
+          same_costs &= cd.cost == from.cost;
           kept[i] = k;
         }
-        cand[k++] = cd;
+        ++k;
       }
       while (f < fresh.size()) push_fresh();
       cand.resize(k);
