@@ -4,6 +4,7 @@
 #include "carrt/spatial/kd_index.hpp"
 
 #include <gtest/gtest.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <array>
@@ -188,6 +189,110 @@ TEST(ForestIndexScratch, HoldsEachResultWithItsSquaredDistance) {
     }
   }
 }
+
+// Deferred builds (a parallel planner's commit hands them to a helper): at
+// every stage of a build (offered, being built on another thread while this one
+// inserts and queries, built, installed, dropped) every query answers as brute
+// force, and the tail is folded in once builds are no longer deferred.
+template <int D>
+void check_against_brute_force(const ForestIndex<D, 16>& index,
+                               const std::vector<std::array<double, D>>& pts,
+                               const std::vector<std::uint32_t>& members, kernels::Rng& rng) {
+  std::array<double, D> q;
+  for (auto& x : q) x = rng.uniform(-1.1, 1.1);
+  const double r = rng.uniform(0.05, 0.5);
+  std::vector<std::pair<double, std::uint32_t>> all;
+  for (const auto m : members) all.emplace_back(detail::squared_distance<D>(q.data(), pts[m]), m);
+  std::sort(all.begin(), all.end());
+  const std::uint32_t got = index.nearest(q.data());
+  // The same point may differ in its last bits between two call sites (FMA
+  // contraction), so the nearest distance is compared to a rounding error.
+  ASSERT_NEAR(detail::squared_distance<D>(q.data(), pts[got]), all[0].first, 1e-12)
+      << got << " vs " << all[0].second;
+  std::vector<std::uint32_t> expected, out;
+  std::vector<detail::Match> scratch;
+  for (const auto& [d2, m] : all)
+    if (d2 < r * r) expected.push_back(m);
+  index.radius(q.data(), r, out, scratch);
+  ASSERT_EQ(out, expected);
+  index.knn(q.data(), 9, out);
+  ASSERT_EQ(out.size(), std::min<std::size_t>(9, members.size()));
+  for (std::size_t i = 0; i < out.size(); ++i) ASSERT_EQ(out[i], all[i].second);
+}
+
+template <int D>
+void run_deferred_builds(std::uint64_t seed) {
+  kernels::Rng rng(seed);
+  std::vector<std::array<double, D>> pts;  // no reserve(): it reallocates during builds
+  ForestIndex<D, 16> index(pts);
+  index.defer_builds(true);
+  std::vector<std::uint32_t> members;
+  tbb::task_group builder;
+  bool building = false;
+  int installed = 0, built_elsewhere = 0, dropped = 0, idle_offers = 0;
+  for (std::uint32_t id = 0; id < 2500; ++id) {
+    std::array<double, D> p;
+    for (auto& x : p) x = rng.uniform(-1, 1);
+    pts.push_back(p);
+    index.insert(id);
+    members.push_back(id);
+    if (index.build_due()) {
+      index.offer_build();
+      switch (rng.below(4)) {
+        case 0:  // built on another thread while this one inserts and queries
+          builder.run([&index] { index.try_build(); });
+          building = true;
+          ++built_elsewhere;
+          break;
+        case 1:  // built here at once
+          ASSERT_TRUE(index.try_build());
+          break;
+        case 2:  // dropped: the ids stay in the tail
+          index.defer_builds(false);
+          ++dropped;
+          index.defer_builds(true);
+          break;
+        default:  // left unclaimed for a while
+          ++idle_offers;
+          break;
+      }
+    }
+    if (id % 23 == 0) check_against_brute_force<D>(index, pts, members, rng);
+    if (building && id % 40 == 0) {
+      builder.wait();
+      building = false;
+    }
+    if (!building && index.install_build()) ++installed;
+    if (!building && index.build_offered() && index.tail_size() > 100) {
+      ASSERT_TRUE(index.try_build());
+      ASSERT_TRUE(index.install_build());
+      ++installed;
+    }
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+  builder.wait();
+  index.defer_builds(false);  // installs a built offer
+  check_against_brute_force<D>(index, pts, members, rng);
+  // Sync merges again: one insert folds the long tail in.
+  for (std::uint32_t id = 2500; id < 2600; ++id) {
+    std::array<double, D> p;
+    for (auto& x : p) x = rng.uniform(-1, 1);
+    pts.push_back(p);
+    index.insert(id);
+    members.push_back(id);
+  }
+  EXPECT_LT(index.tail_size(), 16u);
+  for (int k = 0; k < 20; ++k) check_against_brute_force<D>(index, pts, members, rng);
+  EXPECT_EQ(index.ids(), members);
+  // Every stage was reached.
+  EXPECT_GT(installed, 10);
+  EXPECT_GT(built_elsewhere, 3);
+  EXPECT_GT(dropped, 3);
+  EXPECT_GT(idle_offers, 3);
+}
+
+TEST(ForestIndexDeferred, AnswersAsBruteForceAtEveryStageOfABuild2D) { run_deferred_builds<2>(41); }
+TEST(ForestIndexDeferred, AnswersAsBruteForceAtEveryStageOfABuild5D) { run_deferred_builds<5>(43); }
 
 // Near results are sorted by insertion up to kInsertionSortMax points, by ranks
 // up to kRankSortMax (falling back to insertion when two distances tie) and by

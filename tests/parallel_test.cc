@@ -410,6 +410,28 @@ TEST(ParallelKdIndex, ConcurrentRadiusQueriesMatchSerialOnes) {
   EXPECT_EQ(serial, parallel);
 }
 
+// In a parallel solve the KD blocks are built by a helper while the commit goes
+// on (ForestIndex's deferred builds): the trees are those of one thread. A solve
+// with no helper to spare builds them itself; the test skips if that happened
+// in every try (a busy host).
+TEST(ParallelKdIndex, BlocksBuiltByAHelperChangeNoTree) {
+  const auto s = bumpy_with_obstacles(CostType::Integral);
+  const auto problem = make_integral_problem(s);
+  Planner one(problem, PlannerKind::CarrtW, iterations(2000, 1, 4));
+  const PlanResult r1 = one.solve();
+  EXPECT_EQ(r1.stats.kd_builds_deferred, 0u);
+  std::uint64_t deferred = 0;
+  for (int attempt = 0; attempt < 8 && deferred == 0; ++attempt) {
+    Planner two(problem, PlannerKind::CarrtW, iterations(2000, 2, 4));
+    const PlanResult r2 = two.solve();
+    expect_same_trees<decltype(problem)>(one.tree(), two.tree());
+    EXPECT_EQ(r1.path, r2.path);
+    test::expect_tree_invariants(problem, two.tree());
+    deferred = r2.stats.kd_builds_deferred;
+  }
+  if (deferred == 0) GTEST_SKIP() << "no helper built a KD block in 8 solves (a busy host)";
+}
+
 // |V_e| never exceeds max_vertices; at the cap the solve keeps rewiring, the
 // trees stay consistent and the result is the same on one and two workers.
 // Both objectives: mechanical work's refinement bounds from the stored heights.

@@ -58,7 +58,7 @@ fi
 if [ "$what" = tsan ] || [ "$what" = all ]; then
   build="$root/build-tsan"
   configure "$build" "-fsanitize=thread"
-  targets=(planner_test profile_test polish_test)
+  targets=(planner_test profile_test polish_test kd_index_test)
   # Test binaries added later (e.g. parallel_test) are picked up from tests/CMakeLists.txt.
   for t in $(sed -n 's/^carrt_add_test(\([a-z_]*parallel[a-z_]*\) .*/\1/p' "$root/tests/CMakeLists.txt"); do
     targets+=("$t")
@@ -79,6 +79,7 @@ if [ "$what" = tsan ] || [ "$what" = all ]; then
   for t in "${targets[@]}"; do
     filter='Determinism.*:Parallel*:*/Parallel*'
     [ "$t" = profile_test ] && filter='*'
+    [ "$t" = kd_index_test ] && filter='ForestIndexDeferred.*'
     echo "-- $t --gtest_filter=$filter"
     # setarch -R: ThreadSanitizer needs its fixed memory layout, which a kernel with many
     # bits of mmap randomization can break ("unexpected memory mapping").

@@ -192,6 +192,7 @@ nlohmann::json result_to_json(const PlanResult& r, const std::string& scenario_n
     j["stats"]["threads_used"] = r.stats.threads_used;
   }
   if (r.stats.commit_shared > 0) j["stats"]["commit_shared"] = r.stats.commit_shared;
+  if (r.stats.kd_builds_deferred > 0) j["stats"]["kd_builds_deferred"] = r.stats.kd_builds_deferred;
   if (r.stats.rewire_only_iterations > 0)
     j["stats"]["rewire_only_iterations"] = r.stats.rewire_only_iterations;
   if (std::isfinite(r.stats.unpolished_cost)) {

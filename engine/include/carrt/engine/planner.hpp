@@ -408,9 +408,12 @@ class Planner {
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
   bool at_cap() const { return s_.max_vertices > 0 && tree_.size() >= s_.max_vertices; }
   /// Whether a KD block build (up to the whole index) still fits before the deadline.
-  bool merges_allowed() const {
+  bool merges_allowed() const { return build_fits(tree_.size()); }
+  /// Whether a KD block build of n points still fits before the deadline (any thread).
+  bool build_fits(std::size_t n) const {
     const double left = std::chrono::duration<double>(deadline_ - Clock::now()).count();
-    return left > kMergeSecondsPerVertex * static_cast<double>(tree_.size());
+    return !cancel_.load(std::memory_order_relaxed) &&
+           left > kMergeSecondsPerVertex * static_cast<double>(n);
   }
   /// r(n) = gamma (log n / n)^(1/d), at most max_near_radius when that is set:
   /// the paper's Near allows any r up to the formula, and Karaman and Frazzoli's
@@ -499,6 +502,7 @@ class Planner {
     for (const auto u : changed_log_) cost_changed_[u] = 0;
     changed_log_.clear();
     cost_changed_.resize(frozen_size_, 0);
+    tend_index_builds();  // before the speculation: nobody queries the indexes here
     const std::uint64_t first = stats_.iterations, replayed = stats_replayed_;
     const auto t_begin = Clock::now();
     parallel_region(
@@ -521,6 +525,7 @@ class Planner {
         if (s_.trace) prof_.set_tracing(trace_this_iteration(stats_.iterations));
         iterate(stats_.iterations, specs_[committed].done ? &specs_[committed] : nullptr);
         finish_iteration();
+        tend_index_builds();  // the commit is the only one querying the indexes now
       }
     }
     settle_discards();
@@ -530,6 +535,24 @@ class Planner {
     stats_.speculate_s += speculated;
     stats_.commit_s += std::chrono::duration<double>(t_end - t_commit).count();
     if (s_.round_samples == 0) adapt_round(n, stats_replayed_ - replayed, speculated, t_end);
+  }
+
+  /// A parallel solve's KD block builds leave the commit (ForestIndex's deferred
+  /// builds): a full tail is offered, a warm helper builds it while it would
+  /// otherwise spin, and it is installed here, between the commit's iterations
+  /// or before a speculation, where only this thread queries. An offer no helper
+  /// has claimed by the time its tail has doubled is built here (no helper came:
+  /// a busy host, solve() on a oneTBB worker). Queries answer the same either way.
+  void tend_index_builds() {
+    for (auto* index : {&index_te_, &index_t_}) {
+      if (index->install_build()) {
+        ++kd_deferred_;
+      } else if (index->build_offered() && index->tail_size() >= 2 * spatial::KdIndex<D>::kTail &&
+                 build_fits(index->offered_size()) && index->try_build()) {
+        index->install_build();
+      }
+      if (index->build_due() && merges_allowed()) index->offer_build();
+    }
   }
 
   /// The next round's size (results do not depend on it): halve it while more
@@ -932,8 +955,9 @@ class Planner {
   // inside a warm period keeps its worker in the arena until the period closes
   // or for at most kWarmSpin; one that starts outside returns. So spinners never
   // pile up when no helper comes (a busy host, solve() on a oneTBB worker).
-  // Spinners read only the atomics below and their own captures; results do not
-  // change.
+  // Spinners read only the atomics below and their own captures, and build a KD
+  // block the commit offered (tend_index_builds: ForestIndex's deferred builds,
+  // which touch only the offered block and its atomics); results do not change.
 
   /// Inside arena_.execute, after a parallel step of a parallel solve has joined
   /// (the spinners' tasks may reuse its tasks' memory). Solving thread only.
@@ -952,6 +976,10 @@ class Planner {
         if (warm_open_.load(std::memory_order_acquire) != epoch) return;  // no warm period
         const auto until = Clock::now() + kWarmSpin;
         for (unsigned k2 = 1; warm_epoch_.load(std::memory_order_acquire) == epoch; ++k2) {
+          // A KD block the commit offered: built here, installed by the solving thread.
+          // Not when the build may not end before the deadline (the solve's end waits for it).
+          for (auto* index : {&index_te_, &index_t_})
+            if (index->build_offered() && build_fits(index->offered_size())) index->try_build();
           kernels::simd::spin_pause();
           if (k2 % 64 == 0 && Clock::now() > until) return;
         }
@@ -998,6 +1026,8 @@ class Planner {
       p.solving_thread_ = std::this_thread::get_id();
       if (!p.warm_tasks_) p.warm_tasks_ = std::make_unique<tbb::task_group>();
       p.warming_ = true;
+      p.index_te_.defer_builds(true);
+      p.index_t_.defer_builds(true);
     }
     WarmHelpers(const WarmHelpers&) = delete;
     WarmHelpers& operator=(const WarmHelpers&) = delete;
@@ -1009,7 +1039,11 @@ class Planner {
         p.join_helpers();
       } catch (...) {  // a spinner throws nothing; wait() itself may (bad_alloc)
         p.warm_region_.reset();
+        return;  // a spinner may still be building: the indexes stay deferred
       }
+      // No spinner runs now: a built block goes in, an unclaimed offer is dropped.
+      p.index_te_.defer_builds(false);
+      p.index_t_.defer_builds(false);
     }
   };
 
@@ -1939,6 +1973,7 @@ class Planner {
     r.stats.vertices_t = vertices_t_;
     r.stats.speculations_replayed = stats_replayed_;
     r.stats.commit_shared = stats_shared_;
+    r.stats.kd_builds_deferred = kd_deferred_;
     r.stats.look_ahead_used = look_ahead_used_;
     r.stats.look_ahead_discarded = look_ahead_discarded_;
     r.stats.rewire_only_iterations = stats_rewire_only_;
@@ -2007,6 +2042,7 @@ class Planner {
   std::size_t next_checkpoint_ = 0;
   SolveStats stats_;
   std::uint64_t stats_replayed_ = 0, stats_rewire_only_ = 0, stats_shared_ = 0;
+  std::uint64_t kd_deferred_ = 0;  // KD blocks built by a helper (tend_index_builds)
   Clock::time_point t0_{}, deadline_{};
   std::atomic<bool> cancel_{false};
   Scratch scratch_;                      // the commit's (and the sequential solve's)

@@ -38,6 +38,9 @@ struct SolveStats {
   // Parallel growth: insertion points whose edge costs the commit computed in two
   // halves, one on a helper (docs/parallel.md, "Warm helpers").
   std::uint64_t commit_shared = 0;
+  // Parallel growth: KD-tree blocks built by a helper instead of the commit
+  // (docs/parallel.md, "KD blocks built off the commit").
+  std::uint64_t kd_builds_deferred = 0;
   // Threads that grew the trees (1 for a sequential solve). Parallel growth: the
   // planner's task-arena slots that ran any of its work, fewer than `threads`
   // when the task runtime had no worker to spare (docs/parallel.md, "Calling
