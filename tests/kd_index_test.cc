@@ -4,13 +4,13 @@
 #include "carrt/spatial/kd_index.hpp"
 
 #include <gtest/gtest.h>
-#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -227,7 +227,9 @@ void run_deferred_builds(std::uint64_t seed) {
   ForestIndex<D, 16> index(pts);
   index.defer_builds(true);
   std::vector<std::uint32_t> members;
-  tbb::task_group builder;
+  // A plain thread (joined by jthread's assignment and destructor), which
+  // ThreadSanitizer sees start and end, unlike Debian's uninstrumented oneTBB.
+  std::jthread builder;
   bool building = false;
   int installed = 0, built_elsewhere = 0, dropped = 0, idle_offers = 0;
   for (std::uint32_t id = 0; id < 2500; ++id) {
@@ -240,7 +242,7 @@ void run_deferred_builds(std::uint64_t seed) {
       index.offer_build();
       switch (rng.below(4)) {
         case 0:  // built on another thread while this one inserts and queries
-          builder.run([&index] { index.try_build(); });
+          builder = std::jthread([&index] { index.try_build(); });
           building = true;
           ++built_elsewhere;
           break;
@@ -259,7 +261,7 @@ void run_deferred_builds(std::uint64_t seed) {
     }
     if (id % 23 == 0) check_against_brute_force<D>(index, pts, members, rng);
     if (building && id % 40 == 0) {
-      builder.wait();
+      builder.join();
       building = false;
     }
     if (!building && index.install_build()) ++installed;
@@ -270,7 +272,7 @@ void run_deferred_builds(std::uint64_t seed) {
     }
     if (::testing::Test::HasFatalFailure()) return;
   }
-  builder.wait();
+  if (builder.joinable()) builder.join();
   index.defer_builds(false);  // installs a built offer
   check_against_brute_force<D>(index, pts, members, rng);
   // Sync merges again: one insert folds the long tail in.
