@@ -977,9 +977,9 @@ class Planner {
         const auto until = Clock::now() + kWarmSpin;
         for (unsigned k2 = 1; warm_epoch_.load(std::memory_order_acquire) == epoch; ++k2) {
           // A KD block the commit offered: built here, installed by the solving thread.
-          // Not when the build may not end before the deadline (the solve's end waits for it).
+          // Only with twice its estimated time left: the solve's end waits for it.
           for (auto* index : {&index_te_, &index_t_})
-            if (index->build_offered() && build_fits(index->offered_size())) index->try_build();
+            if (index->build_offered() && build_fits(2 * index->offered_size())) index->try_build();
           kernels::simd::spin_pause();
           if (k2 % 64 == 0 && Clock::now() > until) return;
         }
