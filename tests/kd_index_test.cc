@@ -232,12 +232,15 @@ void run_deferred_builds(std::uint64_t seed) {
   std::jthread builder;
   bool building = false;
   int installed = 0, built_elsewhere = 0, dropped = 0, idle_offers = 0;
-  for (std::uint32_t id = 0; id < 2500; ++id) {
+  const auto add_point = [&](std::uint32_t id) {
     std::array<double, D> p;
     for (auto& x : p) x = rng.uniform(-1, 1);
     pts.push_back(p);
     index.insert(id);
     members.push_back(id);
+  };
+  for (std::uint32_t id = 0; id < 2500; ++id) {
+    add_point(id);
     if (index.build_due()) {
       index.offer_build();
       switch (rng.below(4)) {
@@ -276,13 +279,7 @@ void run_deferred_builds(std::uint64_t seed) {
   index.defer_builds(false);  // installs a built offer
   check_against_brute_force<D>(index, pts, members, rng);
   // Sync merges again: one insert folds the long tail in.
-  for (std::uint32_t id = 2500; id < 2600; ++id) {
-    std::array<double, D> p;
-    for (auto& x : p) x = rng.uniform(-1, 1);
-    pts.push_back(p);
-    index.insert(id);
-    members.push_back(id);
-  }
+  for (std::uint32_t id = 2500; id < 2600; ++id) add_point(id);
   EXPECT_LT(index.tail_size(), 16u);
   for (int k = 0; k < 20; ++k) check_against_brute_force<D>(index, pts, members, rng);
   EXPECT_EQ(index.ids(), members);
