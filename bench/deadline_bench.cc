@@ -5,15 +5,17 @@
 // iteration is the whole sweep; the counters are the overshoot's p50 / p99 /
 // max in milliseconds (targets: p99 <= 1 ms, max <= 5 ms; docs/performance.md).
 // CARRT_DEADLINE_SOLVES (default 1000) scales the sweep (CTest's smoke run: 24).
-// BM_DeadlineOvershootPolished is the same sweep with polish = 0.2: the last
-// fifth of each budget refines the best path, whose stop checks must hold the
-// same targets.
+// CARRT_DEADLINE_CSV=FILE writes one row per solve (threads, scenario, planner,
+// seed, budget, overshoot, iterations, stats.time_s, polish, vertices), to see which solves make
+// the tail. BM_DeadlineOvershootPolished is the same sweep with polish = 0.2: the last fifth of
+// each budget refines the best path, whose stop checks must hold the same targets.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -65,6 +67,9 @@ void overshoot_sweep(benchmark::State& state, double polish) {
   std::vector<double> over;
   std::string worst;
   double worst_over = -1e9;
+  const char* csv_path = std::getenv("CARRT_DEADLINE_CSV");
+  std::ofstream csv;
+  if (csv_path != nullptr) csv.open(csv_path, std::ios::app);
   for (auto _ : state) {
     over.clear();
     for (std::size_t i = 0; i < plan_budgets.size(); ++i) {
@@ -81,6 +86,10 @@ void overshoot_sweep(benchmark::State& state, double polish) {
       benchmark::DoNotOptimize(r.cost);
       const double o = std::chrono::duration<double>(t1 - t0).count() - plan_budgets[i];
       over.push_back(o);
+      if (csv.is_open())
+        csv << threads << ',' << s.name << ',' << carrt::planner_name(kind) << ',' << ps.seed << ','
+            << plan_budgets[i] << ',' << o << ',' << r.stats.iterations << ',' << r.stats.time_s
+            << ',' << polish << ',' << r.stats.vertices_te << '\n';
       if (o > worst_over) {
         worst_over = o;
         worst = s.name + " " + std::string(carrt::planner_name(kind)) + " budget " +

@@ -2,6 +2,7 @@
 #include "carrt/engine/planner.hpp"
 
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <atomic>
@@ -524,6 +525,41 @@ TEST(Determinism, SameSeedSameResultAcrossThreadCounts) {
   settings.seed = 10;
   const auto c = plan(s, PlannerKind::CarrtW, settings);
   EXPECT_NE(a.path, c.path);
+}
+
+// The deadline keeps back the time to free what a solve holds (held_bytes()
+// times a per-byte rate), so the estimate must track the real heap: checked
+// against glibc's count of the bytes in use, on one and two threads.
+template <class Problem>
+void expect_held_bytes_track_the_heap(const Problem& problem, PlannerKind kind, unsigned threads) {
+  auto settings = iterations(12000, 4);
+  settings.threads = threads;
+  const auto in_use = [] {
+    const struct mallinfo2 m = mallinfo2();
+    return static_cast<double>(m.uordblks + m.hblkhd);
+  };
+  const double before = in_use();
+  Planner<Problem> planner(problem, kind, settings);
+  const PlanResult r = planner.solve();
+  const double heap = in_use() - before;
+  ASSERT_TRUE(r.solved);
+  const auto held = static_cast<double>(planner.held_bytes());
+  // Below the trees' own arrays: the allocator does not count (a sanitizer's).
+  if (heap < static_cast<double>(planner.tree().bytes()))
+    GTEST_SKIP() << "the allocator's statistics do not count this heap";
+  // Short of the heap by the solve's fixed buffers (CE samples, scratch, result).
+  EXPECT_GT(held, 0.65 * heap) << test::test_name(kind) << ", " << threads << " thread(s)";
+  EXPECT_LT(held, 1.25 * heap) << test::test_name(kind) << ", " << threads << " thread(s)";
+}
+
+TEST(ReleaseReserve, HeldBytesTrackTheHeap) {
+  const auto integral = make_integral_problem(bumpy_with_obstacles(CostType::Integral));
+  const auto work = make_work_problem(bumpy_with_obstacles(CostType::MechanicalWork));
+  for (const unsigned threads : {1u, 2u}) {
+    expect_held_bytes_track_the_heap(integral, PlannerKind::RrtStar, threads);
+    expect_held_bytes_track_the_heap(integral, PlannerKind::CarrtW, threads);
+    expect_held_bytes_track_the_heap(work, PlannerKind::CarrtM, threads);
+  }
 }
 
 class DeterminismCe : public ::testing::TestWithParam<PlannerKind> {};

@@ -206,14 +206,16 @@ class Planner {
     publish_best();
     checkpoints_.clear();
     next_checkpoint_ = 0;
-    const Clock::time_point deadline = deadline_;
+    const Clock::time_point end = end_;
     if (s_.polish > 0) {
       // Growth's share of the budget; every deadline check inside it (rounds,
       // CE_Extend, block builds) then aims at this earlier end.
-      deadline_ = t0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                            (1 - s_.polish) * std::min(s_.time_limit_s, 1e9)));
+      end_ = t0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                       (1 - s_.polish) * std::min(s_.time_limit_s, 1e9)));
+      refresh_deadline();
       grow(false);
-      deadline_ = deadline;
+      end_ = end;
+      refresh_deadline();
       if (best_goal_ == kNoVertex) grow(true);  // nothing to polish yet: use the rest
       prof_.set_tracing(false);
       polish_best();
@@ -234,6 +236,12 @@ class Planner {
   void cancel() noexcept { cancel_.store(true, std::memory_order_relaxed); }
 
   const Tree& tree() const { return tree_; }
+  /// The heap bytes the solve holds, estimated as the deadline's release
+  /// reserve counts them: the trees, their KD indexes and the speculation
+  /// slots' buffers (as of the latest round). Not while solve() runs.
+  std::size_t held_bytes() const {
+    return tree_.bytes() + index_te_.bytes() + index_t_.bytes() + spec_bytes_;
+  }
   double near_radius() const { return radius_for(static_cast<double>(tree_.size()) + 1.0); }
   double gamma() const { return gamma_; }
 
@@ -256,6 +264,9 @@ class Planner {
   // Deferring KD block builds near the deadline: a build of the whole index
   // takes about this long per indexed vertex (nanoflann, 2-D, measured with margin).
   static constexpr double kMergeSecondsPerVertex = 2e-7;
+  // Freeing the solve's heap (glibc hands the pages back to the kernel) took
+  // 0.08-0.18 ns a byte on a 2-vCPU VM, one or two threads; with margin.
+  static constexpr double kReleaseSecondsPerByte = 0.25e-9;
   // A warm helper's longest spin: several times a fragment's insertion on P1
   // (~0.2 ms, docs/parallel.md), short enough not to hold a core through a long
   // serial stretch.
@@ -394,12 +405,44 @@ class Planner {
 
   void start_clock(Clock::time_point t0 = Clock::now()) {
     t0_ = t0;
-    deadline_ = t0_ + std::chrono::duration_cast<Clock::duration>(
-                          std::chrono::duration<double>(std::min(s_.time_limit_s, 1e9)));
+    end_ = t0_ + std::chrono::duration_cast<Clock::duration>(
+                     std::chrono::duration<double>(std::min(s_.time_limit_s, 1e9)));
+    refresh_deadline();
+  }
+  /// When work must stop: the phase's end less the time to free what the solve
+  /// holds (release_reserve_s). Any thread.
+  Clock::time_point deadline() const {
+    return Clock::time_point(Clock::duration(deadline_ticks_.load(std::memory_order_relaxed)));
+  }
+  /// Freeing a solve's memory after its last deadline check returns the heap's
+  /// pages to the kernel inside carrt::plan, after the deadline: 1.0-2.4 ms for
+  /// a one-second two-thread solve's 14-16 MB (docs/performance.md, "The
+  /// budget covers freeing the solve's memory"), so growth ends that much sooner.
+  double release_reserve_s() const {
+    return kReleaseSecondsPerByte * static_cast<double>(held_bytes());
+  }
+  /// Moves deadline() to end_ less release_reserve_s(). The solving thread, as
+  /// the trees grow.
+  void refresh_deadline() {
+    const auto reserve = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(release_reserve_s()));
+    deadline_ticks_.store((end_ - reserve).time_since_epoch().count(), std::memory_order_relaxed);
+  }
+  /// The speculation slots' buffers (memo candidate lists above all: ~40 % of a
+  /// two-thread P1 solve's heap). The solving thread, between rounds.
+  std::size_t speculation_bytes() const {
+    std::size_t b = specs_.capacity() * sizeof(Speculation);
+    for (const auto& sp : specs_) {
+      b += (sp.pieces.capacity() + sp.ce.path.capacity()) * sizeof(State) +
+           sp.points.capacity() * sizeof(PointMemo);
+      for (const auto& m : sp.points)
+        b += m.cand.capacity() * sizeof(Candidate) + m.order.capacity() * sizeof(std::size_t);
+    }
+    return b;
   }
   bool carrt() const { return kind_ == PlannerKind::CarrtW || kind_ == PlannerKind::CarrtM; }
   bool out_of_time() const {
-    return cancel_.load(std::memory_order_relaxed) || Clock::now() >= deadline_;
+    return cancel_.load(std::memory_order_relaxed) || Clock::now() >= deadline();
   }
   /// out_of_time(), or a look-ahead CE_Extend told to stop (c.stop).
   bool ce_stopped(const Ctx& c) const {
@@ -411,7 +454,7 @@ class Planner {
   bool merges_allowed() const { return build_fits(tree_.size()); }
   /// Whether a KD block build of n points still fits before the deadline (any thread).
   bool build_fits(std::size_t n) const {
-    const double left = std::chrono::duration<double>(deadline_ - Clock::now()).count();
+    const double left = std::chrono::duration<double>(deadline() - Clock::now()).count();
     return !cancel_.load(std::memory_order_relaxed) &&
            left > kMergeSecondsPerVertex * static_cast<double>(n);
   }
@@ -503,6 +546,9 @@ class Planner {
     changed_log_.clear();
     cost_changed_.resize(frozen_size_, 0);
     tend_index_builds();  // before the speculation: nobody queries the indexes here
+    // The slots' buffers settle after the first rounds; summing them is ~1000 reads.
+    if (rounds_run_++ % 16 == 0) spec_bytes_ = speculation_bytes();
+    refresh_deadline();
     const std::uint64_t first = stats_.iterations, replayed = stats_replayed_;
     const auto t_begin = Clock::now();
     parallel_region(
@@ -571,7 +617,7 @@ class Planner {
       round_now_ = std::min(round_, 2 * round_now_);
     }
     const double per_sample = speculated / static_cast<double>(n);
-    const double left = std::chrono::duration<double>(deadline_ - now).count();
+    const double left = std::chrono::duration<double>(deadline() - now).count();
     if (per_sample > 0 && left > 0) {
       const double fit = left / 8 / per_sample;
       if (fit < static_cast<double>(round_now_))
@@ -1906,7 +1952,7 @@ class Planner {
     return out;
   }
 
-  /// The growth loop, until the iteration limit, deadline_ or cancel(); with
+  /// The growth loop, until the iteration limit, deadline() or cancel(); with
   /// `until_solved`, also once a goal path exists.
   void grow(bool until_solved) {
     const WarmHelpers warm(*this);
@@ -1919,6 +1965,7 @@ class Planner {
       if (s_.trace) prof_.set_tracing(trace_this_iteration(stats_.iterations));
       iterate(stats_.iterations, nullptr);
       finish_iteration();
+      refresh_deadline();
     }
   }
 
@@ -2042,8 +2089,12 @@ class Planner {
   std::size_t next_checkpoint_ = 0;
   SolveStats stats_;
   std::uint64_t stats_replayed_ = 0, stats_rewire_only_ = 0, stats_shared_ = 0;
-  std::uint64_t kd_deferred_ = 0;  // KD blocks built by a helper (tend_index_builds)
-  Clock::time_point t0_{}, deadline_{};
+  std::uint64_t kd_deferred_ = 0;   // KD blocks built by a helper (tend_index_builds)
+  Clock::time_point t0_{}, end_{};  // the solve's start; the current phase's end
+  // deadline() as steady_clock ticks: written by the solving thread, read by all.
+  std::atomic<Clock::rep> deadline_ticks_{0};
+  std::size_t spec_bytes_ = 0;    // speculation_bytes() at the last refresh
+  std::uint64_t rounds_run_ = 0;  // parallel rounds so far
   std::atomic<bool> cancel_{false};
   Scratch scratch_;                      // the commit's (and the sequential solve's)
   std::vector<Scratch> worker_scratch_;  // parallel growth: one per arena slot

@@ -31,6 +31,15 @@ struct TreeArena {
   std::vector<std::uint8_t> in_goal;
 
   std::uint32_t size() const { return static_cast<std::uint32_t>(pos.size()); }
+  /// Heap bytes held (capacities, not sizes): what destroying the arena frees.
+  std::size_t bytes() const {
+    return pos.capacity() * sizeof(State) +
+           (parent.capacity() + first_child.capacity() + next_sibling.capacity() +
+            stack_.capacity()) *
+               sizeof(std::uint32_t) +
+           (cost.capacity() + edge_cost.capacity()) * sizeof(double) + in_t.capacity() +
+           in_goal.capacity();
+  }
 
   std::uint32_t add(const State& p, std::uint32_t par, double edge, bool t, bool goal) {
     const auto v = size();

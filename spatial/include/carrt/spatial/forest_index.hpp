@@ -114,6 +114,16 @@ class ForestIndex {
   std::size_t tail_size() const { return ids_.size() - covered_; }
 
   std::size_t size() const { return ids_.size(); }
+  /// Heap bytes held, estimated: the id list, the blocks (nanoflann's index list
+  /// and node pool, kBlockBytesPerPoint) and an offer's copied positions.
+  /// The inserting thread only.
+  std::size_t bytes() const {
+    std::size_t b = ids_.capacity() * sizeof(std::uint32_t) + covered_ * kBlockBytesPerPoint +
+                    matches_.capacity() * sizeof(detail::Match);
+    if (offered_)
+      b += offered_->count * (sizeof(Point) + sizeof(std::uint32_t) + kBlockBytesPerPoint);
+    return b;
+  }
   const std::vector<std::uint32_t>& ids() const { return ids_; }
 
   /// The id of the nearest point (ties: whichever is found first).
@@ -171,6 +181,9 @@ class ForestIndex {
 
  private:
   static constexpr std::size_t kLeafSize = 16;
+  // A built block's index list (4 B a point) and node pool (about two nodes of
+  // ~40 B per leaf of kLeafSize points), rounded up.
+  static constexpr std::size_t kBlockBytesPerPoint = 12;
   using View = detail::ArenaView<D>;
   using Tree = nanoflann::KDTreeSingleIndexAdaptor<detail::ArenaL2<D>, View, D>;
 
