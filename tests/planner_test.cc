@@ -553,6 +553,9 @@ void expect_held_bytes_track_the_heap(const Problem& problem, PlannerKind kind, 
 }
 
 TEST(ReleaseReserve, HeldBytesTrackTheHeap) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's allocator keeps no glibc statistics";
+#endif
   const auto integral = make_integral_problem(bumpy_with_obstacles(CostType::Integral));
   const auto work = make_work_problem(bumpy_with_obstacles(CostType::MechanicalWork));
   for (const unsigned threads : {1u, 2u}) {
