@@ -206,16 +206,12 @@ class Planner {
     publish_best();
     checkpoints_.clear();
     next_checkpoint_ = 0;
-    const Clock::time_point end = end_;
     if (s_.polish > 0) {
       // Growth's share of the budget; every deadline check inside it (rounds,
       // CE_Extend, block builds) then aims at this earlier end.
-      end_ = t0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                       (1 - s_.polish) * std::min(s_.time_limit_s, 1e9)));
-      refresh_deadline();
+      end_phase_at(1 - s_.polish);
       grow(false);
-      end_ = end;
-      refresh_deadline();
+      end_phase_at(1);
       if (best_goal_ == kNoVertex) grow(true);  // nothing to polish yet: use the rest
       prof_.set_tracing(false);
       polish_best();
@@ -405,8 +401,12 @@ class Planner {
 
   void start_clock(Clock::time_point t0 = Clock::now()) {
     t0_ = t0;
+    end_phase_at(1);
+  }
+  /// Ends the current phase at `share` of the time budget after t0_.
+  void end_phase_at(double share) {
     end_ = t0_ + std::chrono::duration_cast<Clock::duration>(
-                     std::chrono::duration<double>(std::min(s_.time_limit_s, 1e9)));
+                     std::chrono::duration<double>(share * std::min(s_.time_limit_s, 1e9)));
     refresh_deadline();
   }
   /// When work must stop: the phase's end less the time to free what the solve
