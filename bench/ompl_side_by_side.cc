@@ -162,11 +162,13 @@ class ExactObjective : public ob::OptimizationObjective {
   double c_min_ = 0;
 };
 
-// The goal disc, sampleable (RRT*'s goal bias and BIT*'s goal samples draw from it).
+// The goal disc, sampleable (RRT*'s goal bias and BIT*'s goal samples draw from it),
+// in the outer shell of `shell` of its radius as carrt's planners sample it
+// (PlannerSettings::goal_shell; 1 is OMPL's whole region).
 class DiscGoal : public ob::GoalSampleableRegion {
  public:
-  DiscGoal(const ob::SpaceInformationPtr& si, Point2 c, double r)
-      : ob::GoalSampleableRegion(si), c_(c), r_(r) {
+  DiscGoal(const ob::SpaceInformationPtr& si, Point2 c, double r, double shell)
+      : ob::GoalSampleableRegion(si), c_(c), r_(r), inner_((1 - shell) * (1 - shell)) {
     setThreshold(r);
   }
   double distanceGoal(const ob::State* s) const override {
@@ -176,7 +178,9 @@ class DiscGoal : public ob::GoalSampleableRegion {
   void sampleGoal(ob::State* s) const override {
     auto* v = s->as<ob::RealVectorStateSpace::StateType>();
     for (int attempt = 0; attempt < 100; ++attempt) {
-      const double rho = r_ * std::sqrt(rng_.uniform01()), phi = rng_.uniformReal(-M_PI, M_PI);
+      const double rho =
+          std::min(r_ * std::sqrt(inner_ + (1 - inner_) * rng_.uniform01()), r_ * (1 - 1e-12));
+      const double phi = rng_.uniformReal(-M_PI, M_PI);
       v->values[0] = c_[0] + rho * std::cos(phi);
       v->values[1] = c_[1] + rho * std::sin(phi);
       if (si_->isValid(s)) return;
@@ -188,7 +192,7 @@ class DiscGoal : public ob::GoalSampleableRegion {
 
  private:
   Point2 c_;
-  double r_;
+  double r_, inner_;
   mutable ompl::RNG rng_;
 };
 
@@ -238,7 +242,7 @@ JobOutput solve_ompl(const P& prob, const carrt::PlaneScenario& scenario,
   start[0] = prob.start[0];
   start[1] = prob.start[1];
   pdef->addStartState(start);
-  pdef->setGoal(std::make_shared<DiscGoal>(si, prob.goal_center, prob.goal_radius));
+  pdef->setGoal(std::make_shared<DiscGoal>(si, prob.goal_center, prob.goal_radius, cs.goal_shell));
   pdef->setOptimizationObjective(std::make_shared<ExactObjective<P>>(si, prob));
 
   // The carrt names of the shared parameters: range (rho), rewire_factor, goal_bias;
@@ -349,7 +353,8 @@ JobOutput solve_ompl(const P& prob, const carrt::PlaneScenario& scenario,
                 {"ompl_version", OMPL_VERSION},
                 {"range", std::to_string(cs.range)},
                 {"rewire_factor", std::to_string(cs.rewire_factor)},
-                {"goal_bias", std::to_string(cs.goal_bias)}};
+                {"goal_bias", std::to_string(cs.goal_bias)},
+                {"goal_shell", std::to_string(cs.goal_shell)}};
   if (polish_share > 0) o.settings["polish"] = std::to_string(polish_share);
   return o;
 }

@@ -497,6 +497,10 @@ TEST_F(CliErrors, BenchTooManyJobsOrThreads) {
 TEST_F(CliErrors, GoalBiasOne) {
   expect_error(plan(base_scenario(), flat_csv, "--goal-bias 1"), {"'goal_bias'"});
 }
+TEST_F(CliErrors, GoalShellOutsideZeroOne) {
+  expect_error(plan(base_scenario(), flat_csv, "--goal-shell 1.5"), {"'goal_shell'", "[0, 1]"});
+  expect_error(plan(base_scenario(), flat_csv, "--goal-shell -0.1"), {"'goal_shell'"});
+}
 TEST_F(CliErrors, UnknownOption) {
   expect_error(plan(base_scenario(), flat_csv, "--bogus 3"), {"--bogus"});
 }

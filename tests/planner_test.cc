@@ -603,6 +603,11 @@ TEST(Settings, InvalidValuesAreErrors) {
   EXPECT_THROW(plan(s, PlannerKind::CarrtW, bad), InputError);
   EXPECT_THROW(WorkerThreads(100000), InputError);
   bad = iterations(10);
+  bad.goal_shell = 1.5;
+  EXPECT_THROW(plan(s, PlannerKind::RrtStar, bad), InputError);
+  bad.goal_shell = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(plan(s, PlannerKind::RrtStar, bad), InputError);
+  bad = iterations(10);
   bad.ce_primitives = 1001;
   EXPECT_THROW(plan(s, PlannerKind::CarrtW, bad), InputError);
   bad = iterations(10);
@@ -634,11 +639,13 @@ TEST(Settings, CeIterationsZeroMeansEachPlannersOwn) {
   EXPECT_EQ(ce_iterations_for(st, PlannerKind::CarrtW), 7u);
   EXPECT_EQ(ce_iterations_for(st, PlannerKind::CarrtM), 7u);
   // The default reaches the solves: carrt-m with 0 is carrt-m with 3, not with 10,
-  // and carrt-w with 0 is carrt-w with 10.
+  // and carrt-w with 0 is carrt-w with 10. The trees tell them apart (the best
+  // paths of two settings may coincide).
   const auto s = ridge();
   const auto solve = [&](PlannerKind kind, unsigned n) {
     auto solve_settings = iterations(300, 2);
     solve_settings.ce_iterations = n;
+    solve_settings.record_tree = true;
     return plan(s, kind, solve_settings);
   };
   for (const auto kind : {PlannerKind::CarrtM, PlannerKind::CarrtW}) {
@@ -649,8 +656,44 @@ TEST(Settings, CeIterationsZeroMeansEachPlannersOwn) {
     const auto same = solve(kind, n), other = solve(kind, n == 3 ? 10 : 3);
     EXPECT_EQ(own.cost, same.cost);
     EXPECT_EQ(own.path, same.path);
-    EXPECT_NE(own.path, other.path);
+    EXPECT_EQ(own.tree.positions, same.tree.positions);
+    EXPECT_NE(own.tree.positions, other.tree.positions);
   }
+}
+
+// Goal-biased samples land on the goal region's boundary by default (goal_shell
+// 0), anywhere in it with goal_shell 1: the goal vertices of a solve with a
+// strong bias lie on the boundary, yet count as in the goal, and the best path
+// ends there.
+TEST(GoalShell, BoundarySamplesStayInTheGoal) {
+  const auto s = ridge();
+  const auto share_on_boundary = [&](double shell, PlanResult& r) {
+    auto st = iterations(2000, 4);
+    st.goal_bias = 0.5;
+    st.goal_shell = shell;
+    st.record_tree = true;
+    r = plan(s, PlannerKind::RrtStar, st);
+    std::size_t in_goal = 0, on_boundary = 0;
+    for (std::size_t i = 0; i + 1 < r.tree.positions.size(); i += 2) {
+      const double d = std::hypot(r.tree.positions[i] - 5.0, r.tree.positions[i + 1]);
+      if (d > 0.5) continue;
+      ++in_goal;
+      if (d > 0.5 * (1 - 1e-6)) ++on_boundary;
+    }
+    EXPECT_GT(in_goal, 500u);
+    return static_cast<double>(on_boundary) / static_cast<double>(in_goal);
+  };
+  PlanResult boundary, disc;
+  EXPECT_GT(share_on_boundary(0.0, boundary), 0.9);
+  EXPECT_LT(share_on_boundary(1.0, disc), 0.05);
+  ASSERT_TRUE(boundary.solved);
+  ASSERT_TRUE(disc.solved);
+  // The boundary's path ends on the boundary and is checked like any other.
+  const auto& end = boundary.path.back();
+  EXPECT_NEAR(std::hypot(end[0] - 5.0, end[1]), 0.5, 1e-6);
+  const auto check = check_path(s, boundary.path);
+  EXPECT_TRUE(check.valid);
+  EXPECT_NEAR(check.cost, boundary.cost, 1e-9 * boundary.cost);
 }
 
 TEST(Settings, RewireFactorZeroMeansThePlannersDefaultForTheSpace) {

@@ -398,6 +398,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   plan->add_option("--goal-bias", po.settings.goal_bias, "Probability of sampling the goal")
       ->capture_default_str();
+  plan->add_option("--goal-shell", po.settings.goal_shell,
+                   "Goal samples in the outer shell of this share of the goal radius (0: on the "
+                   "boundary, 1: anywhere in the goal region)")
+      ->capture_default_str();
   plan->add_option("--ce-threshold", po.settings.ce_threshold, "eta: long-extension distance")
       ->capture_default_str();
   plan->add_option("--ce-primitives", po.settings.ce_primitives, "m: primitives per CE path")

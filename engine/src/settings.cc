@@ -63,6 +63,7 @@ std::span<const SettingField> setting_fields() {
       real_field<&S::rewire_factor>("rewire_factor"),
       real_field<&S::max_near_radius>("max_near_radius"),
       real_field<&S::goal_bias>("goal_bias"),
+      real_field<&S::goal_shell>("goal_shell"),
       real_field<&S::ce_threshold>("ce_threshold"),
       integer_field<&S::ce_primitives>("ce_primitives"),
       real_field<&S::ce_elite_near>("ce_elite_near"),
@@ -116,6 +117,8 @@ void PlannerSettings::validate(PlannerKind kind) const {
   require(std::isfinite(max_near_radius) && max_near_radius >= 0, "max_near_radius",
           "must be finite and >= 0 metres (0: no cap)");
   require(goal_bias >= 0 && goal_bias < 1, "goal_bias", "must be in [0, 1)");
+  require(goal_shell >= 0 && goal_shell <= 1, "goal_shell",
+          "must be in [0, 1] (0: the goal region's boundary, 1: all of it)");
   require(std::isfinite(ce_threshold) && ce_threshold > 0, "ce_threshold", "(eta) must be > 0");
   // Only CARRT* reads eta, so only its planners tie it to rho: rrtstar --range 8
   // must not fail on a CE default it never uses.

@@ -75,9 +75,16 @@ struct PlannerSettings {
   unsigned polish_rounds = 50;
 
   // RRT* (OMPL names)
-  double range = 1.0;          // rho: steering range / extension unit
-  double rewire_factor = 0;    // gamma / gamma* of Theorem 3; 0: rewire_factor_for
-  double goal_bias = 0.05;     // probability of sampling the goal disk
+  double range = 1.0;        // rho: steering range / extension unit
+  double rewire_factor = 0;  // gamma / gamma* of Theorem 3; 0: rewire_factor_for
+  double goal_bias = 0.05;   // probability of sampling the goal disk
+  // Where a goal-biased sample lands: uniformly (by volume) in the shell between
+  // (1 - goal_shell) * radius and the radius. 0 (the default): on the goal
+  // region's boundary, where the cheapest path enters it; 1: anywhere in the
+  // region, as OMPL's GoalSampleableRegion does (carrt's default before
+  // 2026-12-25). A full disc crowds it with a twentieth of all vertices, whose
+  // Near sets then cost a third to a half of a solve (docs/planners.md).
+  double goal_shell = 0.0;
   double max_near_radius = 0;  // cap on Near's radius, metres (0: none)
 
   // CARRT* (Table I)
