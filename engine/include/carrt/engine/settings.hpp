@@ -83,7 +83,7 @@ struct PlannerSettings {
   // region's boundary, where the cheapest path enters it; 1: anywhere in the
   // region, as OMPL's GoalSampleableRegion does (carrt's default before
   // 2026-12-25). A full disc crowds it with a twentieth of all vertices, whose
-  // Near sets then cost a third to a half of a solve (docs/planners.md).
+  // Near sets then cost a quarter to a half of a solve (docs/planners.md).
   double goal_shell = 0.0;
   double max_near_radius = 0;  // cap on Near's radius, metres (0: none)
 
