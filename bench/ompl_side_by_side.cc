@@ -168,7 +168,7 @@ class ExactObjective : public ob::OptimizationObjective {
 class DiscGoal : public ob::GoalSampleableRegion {
  public:
   DiscGoal(const ob::SpaceInformationPtr& si, Point2 c, double r, double shell)
-      : ob::GoalSampleableRegion(si), c_(c), r_(r), inner_((1 - shell) * (1 - shell)) {
+      : ob::GoalSampleableRegion(si), c_(c), r_(r), shell_(shell) {
     setThreshold(r);
   }
   double distanceGoal(const ob::State* s) const override {
@@ -178,8 +178,7 @@ class DiscGoal : public ob::GoalSampleableRegion {
   void sampleGoal(ob::State* s) const override {
     auto* v = s->as<ob::RealVectorStateSpace::StateType>();
     for (int attempt = 0; attempt < 100; ++attempt) {
-      const double rho =
-          std::min(r_ * std::sqrt(inner_ + (1 - inner_) * rng_.uniform01()), r_ * (1 - 1e-12));
+      const double rho = carrt::goal_sample_radius(r_, shell_, rng_.uniform01(), 2);
       const double phi = rng_.uniformReal(-M_PI, M_PI);
       v->values[0] = c_[0] + rho * std::cos(phi);
       v->values[1] = c_[1] + rho * std::sin(phi);
@@ -192,7 +191,7 @@ class DiscGoal : public ob::GoalSampleableRegion {
 
  private:
   Point2 c_;
-  double r_, inner_;
+  double r_, shell_;
   mutable ompl::RNG rng_;
 };
 

@@ -458,15 +458,6 @@ class Planner {
     return !cancel_.load(std::memory_order_relaxed) &&
            left > kMergeSecondsPerVertex * static_cast<double>(n);
   }
-  /// How far from the goal centre a goal-biased sample lies, for u uniform in
-  /// [0, 1): uniform by volume in the shell from (1 - goal_shell) to 1 of the goal
-  /// radius, and a hair inside the boundary, so that in_goal's rounding cannot put
-  /// a boundary sample outside.
-  double goal_sample_radius(double u) const {
-    const double inner = std::pow(1.0 - s_.goal_shell, static_cast<double>(D));
-    const double r = problem_.goal_radius * std::pow(inner + (1.0 - inner) * u, 1.0 / D);
-    return std::min(r, problem_.goal_radius * (1.0 - 1e-12));
-  }
   /// r(n) = gamma (log n / n)^(1/d), at most max_near_radius when that is set:
   /// the paper's Near allows any r up to the formula, and Karaman and Frazzoli's
   /// RRT* and OMPL's cap it at the steering range.
@@ -856,7 +847,8 @@ class Planner {
           x[k] = rng.normal();
           n2 += x[k] * x[k];
         }
-        const double r = goal_sample_radius(rng.uniform()) / std::sqrt(n2);
+        const double r = goal_sample_radius(problem_.goal_radius, s_.goal_shell, rng.uniform(), D) /
+                         std::sqrt(n2);
         for (int k = 0; k < D; ++k) x[k] = problem_.goal_center[k] + r * x[k];
         if (problem_.valid(x)) return x;
       }

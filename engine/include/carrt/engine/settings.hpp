@@ -1,6 +1,8 @@
 #pragma once
 // Planner settings: a plain struct with the defaults of the paper's Table I.
 // Parameter names follow OMPL where one exists (range, rewire_factor, goal_bias).
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -130,6 +132,17 @@ struct SettingField {
 /// diagnostics: RRT*, CARRT* and SCERRT*/TCERRT* parameters, max_vertices and
 /// the polish. Static storage; thread-safe.
 std::span<const SettingField> setting_fields();
+
+/// How far from the goal centre a goal-biased sample lies in a `dim`-D goal ball
+/// of `radius`, for u uniform in [0, 1): uniform by volume in the shell from
+/// (1 - goal_shell) to 1 of the radius, and a hair inside the boundary, so that
+/// the goal test's rounding cannot put a boundary sample outside. The planners
+/// and the OMPL side by side both sample this way. Thread-safe; O(1).
+inline double goal_sample_radius(double radius, double goal_shell, double u, int dim) {
+  const double inner = std::pow(1.0 - goal_shell, static_cast<double>(dim));
+  const double r = radius * std::pow(inner + (1.0 - inner) * u, 1.0 / dim);
+  return std::min(r, radius * (1.0 - 1e-12));
+}
 
 /// N_iter of CARRT*(W) when PlannerSettings::ce_iterations is 0.
 inline constexpr unsigned kCeIterationsWaypoints = 10;
